@@ -1,0 +1,42 @@
+// Copyright 2026 airpath developers. Apache-2.0.
+#ifndef AIRPATH_CORE__CLOCK_HPP_
+#define AIRPATH_CORE__CLOCK_HPP_
+
+#include <chrono>
+#include <cstdint>
+
+namespace airpath::core {
+
+/// The time base of a host: wall-clock ns since the Unix epoch, optionally running 'rate'
+/// times faster than real time from a shared epoch.
+///
+/// now() = epoch_ns + rate * (steady_now - steady_at_epoch). With rate 1 and the epoch taken
+/// at construction it is the system clock made monotonic, so stamps compare across hosts
+/// (with NTP). Processes of one deploy get the same epoch from the supervisor, so their scaled
+/// clocks agree. Every timer, time stamp and source timestamp goes through one Clock.
+class Clock {
+ public:
+  /// A clock at 'rate' x real time whose now() equals 'epoch_ns' at the moment of construction
+  /// (epoch_ns < 0: the current system time).
+  explicit Clock(double rate = 1.0, int64_t epoch_ns = -1);
+
+  /// Current time, ns.
+  int64_t now_ns() const noexcept;
+  /// Current time, s.
+  double now_s() const noexcept { return static_cast<double>(now_ns()) * 1e-9; }
+  /// Speed-up over real time.
+  double rate() const noexcept { return rate_; }
+  /// Real (steady-clock) duration, ns, until the clock reads 'clock_ns' (negative if past).
+  int64_t real_ns_until(int64_t clock_ns) const noexcept;
+  /// The clock reading at which the steady clock reads 'steady'.
+  int64_t at_steady(std::chrono::steady_clock::time_point steady) const noexcept;
+
+ private:
+  double rate_;
+  int64_t epoch_ns_;
+  std::chrono::steady_clock::time_point steady_epoch_;
+};
+
+}  // namespace airpath::core
+
+#endif  // AIRPATH_CORE__CLOCK_HPP_

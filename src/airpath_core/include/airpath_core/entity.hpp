@@ -1,0 +1,97 @@
+// Copyright 2026 airpath developers. Apache-2.0.
+#ifndef AIRPATH_CORE__ENTITY_HPP_
+#define AIRPATH_CORE__ENTITY_HPP_
+
+#include <dds/dds.h>
+
+#include <string>
+#include <utility>
+
+#include "airpath_core/error.hpp"
+
+namespace airpath::core {
+
+/// Owns one Cyclone entity handle and deletes it (with its children) on destruction.
+///
+/// Move-only. A default-constructed Entity owns nothing.
+class Entity {
+ public:
+  Entity() = default;
+  /// Takes ownership of the handle returned by 'call'; throws DdsError if it is an error code.
+  Entity(dds_entity_t handle, const char* call) : handle_(check(handle, call)) {}
+  Entity(const Entity&) = delete;
+  Entity& operator=(const Entity&) = delete;
+  Entity(Entity&& other) noexcept : handle_(std::exchange(other.handle_, 0)) {}
+  Entity& operator=(Entity&& other) noexcept {
+    if (this != &other) {
+      reset();
+      handle_ = std::exchange(other.handle_, 0);
+    }
+    return *this;
+  }
+  ~Entity() { reset(); }
+
+  /// The raw handle (0 when empty), still owned by this object.
+  dds_entity_t get() const noexcept { return handle_; }
+  explicit operator bool() const noexcept { return handle_ > 0; }
+
+  /// Deletes the entity now. Never throws: deletion errors at teardown cannot be acted on.
+  void reset() noexcept {
+    if (handle_ > 0) {
+      (void)dds_delete(handle_);
+    }
+    handle_ = 0;
+  }
+
+ private:
+  dds_entity_t handle_ = 0;
+};
+
+/// A domain participant.
+class Participant {
+ public:
+  /// Creates a participant on 'domain_id' (DDS_DOMAIN_DEFAULT: from the Cyclone config).
+  explicit Participant(dds_domainid_t domain_id = DDS_DOMAIN_DEFAULT);
+  dds_entity_t get() const noexcept { return entity_.get(); }
+  /// The domain id actually used.
+  dds_domainid_t domain_id() const;
+
+ private:
+  Entity entity_;
+};
+
+/// A guard condition: a flag another thread sets to wake a waitset.
+class GuardCondition {
+ public:
+  explicit GuardCondition(const Participant& participant);
+  dds_entity_t get() const noexcept { return entity_.get(); }
+  /// Sets ('triggered' true) or clears the condition.
+  void set(bool triggered);
+  /// Reads and clears the condition; returns whether it was set.
+  bool take();
+
+ private:
+  Entity entity_;
+};
+
+/// A waitset; entities are attached with an opaque argument that dds_waitset_wait returns.
+class WaitSet {
+ public:
+  explicit WaitSet(const Participant& participant);
+  dds_entity_t get() const noexcept { return entity_.get(); }
+  void attach(dds_entity_t entity, dds_attach_t arg);
+  void detach(dds_entity_t entity);
+  /// Blocks until an attached entity triggers or 'timeout' passes; fills 'triggered' and returns
+  /// how many were written (0 on time-out).
+  size_t wait(dds_attach_t* triggered, size_t capacity, dds_duration_t timeout);
+
+ private:
+  Entity entity_;
+};
+
+/// Returns the Cyclone return-code text for 'rc' (negative or positive).
+std::string retcode_text(dds_return_t rc);
+
+}  // namespace airpath::core
+
+#endif  // AIRPATH_CORE__ENTITY_HPP_

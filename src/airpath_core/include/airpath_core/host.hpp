@@ -1,0 +1,54 @@
+// Copyright 2026 airpath developers. Apache-2.0.
+#ifndef AIRPATH_CORE__HOST_HPP_
+#define AIRPATH_CORE__HOST_HPP_
+
+#include <dds/dds.h>
+
+#include <atomic>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "airpath_core/component.hpp"
+#include "airpath_core/component_index.hpp"
+
+namespace airpath::core {
+
+/// One host process of a deploy.
+struct ProcessSpec {
+  std::string name;
+  size_t threads = 1;                       ///< executor threads; 1 runs callbacks on the main thread
+  double clock_rate = 1.0;                  ///< simulated time runs this much faster than real time
+  int64_t clock_epoch_ns = -1;              ///< shared clock epoch (<0: now)
+  dds_domainid_t domain_id = DDS_DOMAIN_DEFAULT;
+  std::vector<InstanceSpec> instances;
+};
+
+/// Exit codes of a host.
+enum ExitCode : int { kExitOk = 0, kExitFailure = 1, kExitBadInput = 2 };
+
+/// Runs the components of one process: load, configure all, activate all, spin, then deactivate
+/// and clean up in reverse order on SIGINT/SIGTERM, on --duration, or when a component asks.
+class Host {
+ public:
+  /// Loads every instance's library and validates its parameters; nothing is created yet.
+  /// Throws ConfigError (carrying the instance's line) on the first problem.
+  Host(ProcessSpec spec, const ComponentIndex& index);
+
+  /// Runs until stopped; 'duration_s' > 0 stops after that much clock time. Handles SIGINT and
+  /// SIGTERM itself. Returns the process exit code (ExitCode or one a component requested).
+  int run(double duration_s = 0.0);
+
+  /// Stops a running host from any thread with 'exit_code'.
+  void stop(int exit_code);
+
+ private:
+  ProcessSpec spec_;
+  std::vector<const ComponentFactory*> factories_;
+  std::atomic<Executor*> executor_{nullptr};
+  std::atomic<int> exit_code_{kExitOk};
+};
+
+}  // namespace airpath::core
+
+#endif  // AIRPATH_CORE__HOST_HPP_

@@ -1,0 +1,187 @@
+// Copyright 2026 airpath developers. Apache-2.0.
+#include "airpath_core/host.hpp"
+
+#include <pthread.h>
+#include <signal.h>
+
+#include <set>
+#include <thread>
+
+#include "airpath_core/log.hpp"
+
+namespace airpath::core {
+namespace {
+
+ConfigError at_instance(const InstanceSpec& inst, const ConfigError& e) {
+  return ConfigError("instance '" + inst.name + "' (" + inst.type + "): " + e.what(),
+                     e.line() > 0 ? e.line() : inst.line);
+}
+
+// Blocks SIGINT/SIGTERM in every thread created from here on (Cyclone's included) and turns
+// them into a stop() from one thread that waits in sigwait: no work in a signal handler.
+class SignalThread {
+ public:
+  explicit SignalThread(Host& host) {
+    sigemptyset(&set_);
+    sigaddset(&set_, SIGINT);
+    sigaddset(&set_, SIGTERM);
+    pthread_sigmask(SIG_BLOCK, &set_, &old_);
+    thread_ = std::thread([this, &host] {
+      int sig = 0;
+      while (sigwait(&set_, &sig) == 0) {
+        if (done_.load()) {
+          return;
+        }
+        host.stop(kExitOk);
+      }
+    });
+  }
+  ~SignalThread() {
+    done_.store(true);
+    pthread_kill(thread_.native_handle(), SIGTERM);
+    thread_.join();
+    pthread_sigmask(SIG_SETMASK, &old_, nullptr);
+  }
+
+ private:
+  sigset_t set_{};
+  sigset_t old_{};
+  std::atomic<bool> done_{false};
+  std::thread thread_;
+};
+
+struct Running {
+  const InstanceSpec* spec;
+  Strand* strand;
+  std::unique_ptr<Context> context;
+  std::unique_ptr<Component> component;
+  bool active = false;
+};
+
+}  // namespace
+
+Host::Host(ProcessSpec spec, const ComponentIndex& index) : spec_(std::move(spec)) {
+  std::set<std::string> names;
+  for (const auto& inst : spec_.instances) {
+    if (!names.insert(inst.name).second) {
+      throw ConfigError("duplicate instance name '" + inst.name + "'", inst.line);
+    }
+    const ComponentFactory* f = nullptr;
+    try {
+      f = &index.load(inst.type);
+      f->validate(inst.params);
+    } catch (const ConfigError& e) {
+      throw at_instance(inst, e);
+    }
+    factories_.push_back(f);
+  }
+}
+
+void Host::stop(int exit_code) {
+  exit_code_.store(exit_code);
+  if (Executor* e = executor_.load()) {
+    e->stop();
+  }
+}
+
+int Host::run(double duration_s) {
+  auto log = make_logger(spec_.name.empty() ? "host" : spec_.name);
+  SignalThread signals(*this);
+  Participant participant(spec_.domain_id);
+  const Clock clock(spec_.clock_rate, spec_.clock_epoch_ns);
+  Executor exec(participant, clock, spec_.threads);
+  std::vector<Running> running;
+  running.reserve(spec_.instances.size());
+
+  auto teardown = [&] {
+    for (auto it = running.rbegin(); it != running.rend(); ++it) {
+      try {
+        exec.set_active(*it->strand, false);
+        if (it->active) {
+          it->component->deactivate();
+          it->active = false;
+        }
+        it->component->cleanup();
+      } catch (const std::exception& e) {
+        log->error("instance '{}': teardown failed: {}", it->spec->name, e.what());
+      }
+      it->component.reset();
+      it->context.reset();
+    }
+    executor_.store(nullptr);
+  };
+
+  executor_.store(&exec);
+  try {
+    for (size_t i = 0; i < spec_.instances.size(); ++i) {
+      const InstanceSpec& inst = spec_.instances[i];
+      Strand& strand = exec.create_strand(inst.name);
+      auto ctx = std::make_unique<Context>(inst, participant, exec, strand,
+                                           [this](int code) { stop(code); });
+      auto comp = factories_[i]->create();
+      Running& r = running.emplace_back(Running{&inst, &strand, std::move(ctx), std::move(comp)});
+      try {
+        r.component->configure(*r.context);
+      } catch (const ConfigError& e) {
+        throw at_instance(inst, e);
+      }
+      Component* c = r.component.get();
+      exec.set_error_handler(strand, [this, c, &exec, &strand, name = inst.name, log,
+                                      &r](const std::exception& e) {
+        // A callback that throws leaves its component in an unknown state: make it safe
+        // (deactivate) and stop the process so a supervisor can restart it.
+        log->error("instance '{}': callback failed: {}; deactivating and stopping", name, e.what());
+        exec.set_active(strand, false);
+        try {
+          c->deactivate();
+        } catch (const std::exception& e2) {
+          log->error("instance '{}': deactivate failed: {}", name, e2.what());
+        }
+        r.active = false;
+        stop(kExitFailure);
+      });
+    }
+    for (auto& r : running) {
+      try {
+        r.context->check_all_used();
+      } catch (const ConfigError& e) {
+        throw ConfigError(e.what(), e.line());
+      }
+    }
+    for (auto& r : running) {
+      r.component->activate();
+      r.active = true;
+      exec.set_active(*r.strand, true);
+    }
+  } catch (const ConfigError& e) {
+    log->error("{}", e.what());
+    teardown();
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    log->error("start-up failed: {}", e.what());
+    teardown();
+    return kExitFailure;
+  }
+
+  Strand& host_strand = exec.create_strand("host");
+  std::unique_ptr<Timer> deadline;
+  if (duration_s > 0.0) {
+    deadline = std::make_unique<Timer>(exec, host_strand,
+                                       static_cast<int64_t>(duration_s * 1e9),
+                                       [this] { stop(kExitOk); });
+    exec.set_active(host_strand, true);
+  }
+  log->info("running {} component(s) on domain {} with {} thread(s), clock x{}", running.size(),
+            participant.domain_id(), exec.threads(), clock.rate());
+  try {
+    exec.spin();
+  } catch (const std::exception& e) {
+    log->error("executor failed: {}", e.what());
+    exit_code_.store(kExitFailure);
+  }
+  deadline.reset();
+  teardown();
+  return exit_code_.load();
+}
+
+}  // namespace airpath::core
