@@ -4,6 +4,8 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <array>
+#include <charconv>
 #include <set>
 #include <sstream>
 #include <string>
@@ -49,9 +51,24 @@ std::string type_name() {
 
 template <class T>
 std::string to_text(const T& v) {
-  YAML::Emitter out;
-  out << YAML::Flow << v;
-  return out.c_str();
+  if constexpr (IsVector<T>::value) {
+    std::string out = "[";
+    for (const auto& e : v) {
+      out += (out.size() > 1 ? ", " : "") + to_text(e);
+    }
+    return out + "]";
+  } else if constexpr (std::is_same_v<T, bool>) {
+    return v ? "true" : "false";
+  } else if constexpr (std::is_arithmetic_v<T>) {
+    // Shortest text that reads back to the same value: 0.1 stays "0.1".
+    std::array<char, 32> buf{};
+    const auto res = std::to_chars(buf.data(), buf.data() + buf.size(), v);
+    return std::string(buf.data(), res.ptr);
+  } else {
+    YAML::Emitter out;
+    out << v;
+    return out.c_str();
+  }
 }
 
 template <class T>
