@@ -162,14 +162,9 @@ void Executor::ready_locked(uint64_t id, Source& s, std::vector<uint64_t>& inlin
   }
 }
 
-void Executor::run_source(uint64_t id) {
-  std::unique_lock lock(mutex_);
-  const auto it = sources_.find(id);
-  if (it == sources_.end() || !it->second.strand->active_) {
-    return;
-  }
-  Strand& st = *it->second.strand;
-  std::function<void()> callback = it->second.callback;
+void Executor::invoke_locked(std::unique_lock<std::mutex>& lock, Strand& st, const Source& s) {
+  // Copied so the source may be removed (even by its own callback) while the callback runs.
+  std::function<void()> callback = s.callback;
   st.running_on_ = std::this_thread::get_id();
   lock.unlock();
   try {
@@ -181,6 +176,15 @@ void Executor::run_source(uint64_t id) {
   }
   lock.lock();
   st.running_on_ = {};
+}
+
+void Executor::run_source(uint64_t id) {
+  std::unique_lock lock(mutex_);
+  const auto it = sources_.find(id);
+  if (it == sources_.end() || !it->second.strand->active_) {
+    return;
+  }
+  invoke_locked(lock, *it->second.strand, it->second);
   idle_cv_.notify_all();
 }
 
@@ -202,18 +206,7 @@ void Executor::worker_loop() {
     auto it = sources_.find(id);
     if (it != sources_.end() && st.active_) {
       it->second.queued = false;
-      std::function<void()> callback = it->second.callback;
-      st.running_on_ = std::this_thread::get_id();
-      lock.unlock();
-      try {
-        callback();
-      } catch (const std::exception& e) {
-        if (st.on_error_) {
-          st.on_error_(e);
-        }
-      }
-      lock.lock();
-      st.running_on_ = {};
+      invoke_locked(lock, st, it->second);
       it = sources_.find(id);
       if (it != sources_.end() && it->second.entity != 0 && st.active_ && !it->second.attached) {
         attach_locked(id, it->second);

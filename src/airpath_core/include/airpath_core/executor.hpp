@@ -130,6 +130,8 @@ class Executor {
   void wake();
   void ready_locked(uint64_t id, Source& s, std::vector<uint64_t>& inline_run);
   void run_source(uint64_t id);
+  /// Runs the callback of 's' on 'st' with the lock released; returns with it held.
+  void invoke_locked(std::unique_lock<std::mutex>& lock, Strand& st, const Source& s);
   void worker_loop();
   void wait_idle_locked(std::unique_lock<std::mutex>& lock, Strand& strand);
 
