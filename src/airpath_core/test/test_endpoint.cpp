@@ -185,3 +185,19 @@ TEST(Endpoint, latched_sample_reaches_a_late_reader) {
   exec.spin();
   EXPECT_EQ(got, 7u);
 }
+
+// Every named profile yields a reader and writer Cyclone accepts and that match each other.
+TEST(Endpoint, every_profile_creates_matching_endpoints) {
+  const Participant participant(test_domain());
+  const Clock clock;
+  for (const auto& name : airpath::core::qos_profile_names()) {
+    const std::string topic = unique_topic(("profile_" + name).c_str());
+    const QosSpec q = airpath::core::qos_profile(name);
+    Reader<Chatter> reader(participant, topic, q);
+    Writer<Chatter> writer(participant, topic, q, &clock);
+    EXPECT_EQ(writer.matched_readers(), 1u) << name;
+    writer.write(chatter(1));
+    EXPECT_EQ(reader.take([](const Chatter& m, const dds_sample_info_t&) { EXPECT_EQ(m.seq, 1u); }),
+              1u) << name;
+  }
+}
