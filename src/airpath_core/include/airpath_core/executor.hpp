@@ -103,7 +103,8 @@ class Executor {
   /// Number of timer ticks skipped because the callback overran ('id' from add_timer).
   uint64_t timer_overruns(uint64_t id) const;
 
-  /// Runs until stop(); returns after every worker has finished its callback.
+  /// Runs until stop(); returns after every worker has finished its callback. An executor spins
+  /// once: after stop() (even one called before spin()), spin() returns at once.
   void spin();
   /// Makes spin() return; safe from any thread, including callbacks (not from signal handlers).
   void stop();
