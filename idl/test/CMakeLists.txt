@@ -3,7 +3,7 @@ include(GoogleTest)
 
 # Loopback only, so parallel test runs on one machine stay off the real network.
 set(loopback_uri
-  "CYCLONEDDS_URI=<General><Interfaces><NetworkInterface name=\"lo\"/></Interfaces></General>")
+  "CYCLONEDDS_URI=<General><Interfaces><NetworkInterface name=\"lo\" multicast=\"true\"/></Interfaces></General>")
 
 foreach(unit reflection roundtrip)
   add_executable(test_${unit} test_${unit}.cpp)

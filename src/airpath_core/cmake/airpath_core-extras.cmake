@@ -14,6 +14,8 @@ function(airpath_register_components target)
   endforeach()
   file(GENERATE OUTPUT "${_index}" CONTENT "${_content}")
   install(FILES "${_index}" DESTINATION share/airpath/components)
+  # Found by dlopen from any prefix layout: the library's own folder holds its siblings.
+  set_target_properties(${target} PROPERTIES INSTALL_RPATH "$ORIGIN")
   # The host finds the registrations through static initialisers, never through a symbol the
   # linker could see as unused.
   target_link_options(${target} PRIVATE "LINKER:--no-as-needed")
@@ -25,6 +27,6 @@ function(airpath_test_environment)
   foreach(_test IN LISTS ARGN)
     set_property(TEST ${_test} APPEND PROPERTY ENVIRONMENT
       "AIRPATH_PREFIX_PATH=${CMAKE_INSTALL_PREFIX}"
-      "CYCLONEDDS_URI=<General><Interfaces><NetworkInterface name=\"lo\"/></Interfaces></General>")
+      "CYCLONEDDS_URI=<General><Interfaces><NetworkInterface name=\"lo\" multicast=\"true\"/></Interfaces></General>")
   endforeach()
 endfunction()

@@ -12,9 +12,11 @@ Clock::Clock(double rate, int64_t epoch_ns)
   if (!(rate > 0.0) || !std::isfinite(rate)) {
     throw ConfigError("clock rate must be a finite number > 0 (got " + std::to_string(rate) + ")");
   }
-  epoch_ns_ = epoch_ns >= 0 ? epoch_ns
-                            : std::chrono::duration_cast<std::chrono::nanoseconds>(
+  const int64_t wall_now_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
                                 std::chrono::system_clock::now().time_since_epoch()).count();
+  epoch_ns_ = epoch_ns >= 0 ? epoch_ns : wall_now_ns;
+  // The steady-clock instant at which the wall clock read the epoch.
+  steady_epoch_ -= std::chrono::nanoseconds(wall_now_ns - epoch_ns_);
 }
 
 int64_t Clock::at_steady(std::chrono::steady_clock::time_point steady) const noexcept {

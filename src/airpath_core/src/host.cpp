@@ -40,6 +40,11 @@ class SignalThread {
     done_.store(true);
     pthread_kill(thread_.native_handle(), SIGTERM);
     thread_.join();
+    // A SIGINT/SIGTERM that arrived during teardown would kill the process (default action)
+    // once unblocked; the host has stopped already, so drop it.
+    const timespec zero{};
+    while (sigtimedwait(&set_, nullptr, &zero) > 0) {
+    }
     pthread_sigmask(SIG_SETMASK, &old_, nullptr);
   }
 
@@ -79,6 +84,7 @@ Host::Host(ProcessSpec spec, const ComponentIndex& index) : spec_(std::move(spec
 
 void Host::stop(int exit_code) {
   exit_code_.store(exit_code);
+  stop_requested_.store(true);
   if (Executor* e = executor_.load()) {
     e->stop();
   }
@@ -112,6 +118,10 @@ int Host::run(double duration_s) {
   };
 
   executor_.store(&exec);
+  // A signal during start-up (participant creation) called stop() before there was an executor.
+  if (stop_requested_.load()) {
+    exec.stop();
+  }
   try {
     for (size_t i = 0; i < spec_.instances.size(); ++i) {
       const InstanceSpec& inst = spec_.instances[i];

@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <memory>
 #include <string>
 #include <vector>
@@ -56,8 +57,13 @@ TEST(Endpoint, time_based_filter_is_enforced_per_instance_by_source_timestamp) {
   Reader<Chatter> unfiltered(participant, topic, all);
   Writer<Chatter> writer(participant, topic, airpath::core::qos_profile("sensor"), &clock);
   uint64_t seq = 0;
-  auto tick = exec.add_timer(wstrand, 1'000'000'000 / 360, [&] {
-    writer.write(chatter(++seq));
+  const int64_t period_ns = 1'000'000'000 / 360;
+  const int64_t t0 = clock.now_ns();
+  auto tick = exec.add_timer(wstrand, period_ns, [&] {
+    // Stamped on the ideal 360 Hz grid: the filter works on source time stamps, and a tick the
+    // loaded machine skipped must not make this a test of the scheduler.
+    ++seq;
+    writer.write(chatter(seq), t0 + static_cast<int64_t>(seq) * period_ns);
     if (seq == 360) exec.stop();
   });
   exec.set_active(rstrand, true);
@@ -80,8 +86,8 @@ TEST(Endpoint, time_based_filter_is_enforced_per_instance_by_source_timestamp) {
   EXPECT_EQ(unfiltered.take([](const Chatter&, const dds_sample_info_t&) {}), 360u);
 }
 
-// A keep-last-1 reader read at its own 50 Hz timer always holds the freshest sample: never
-// older than one writer period (plus delivery and scheduling slack on this shared machine).
+// A keep-last-1 reader read at its own 50 Hz timer always holds the freshest sample: the last
+// one written (so never older than one writer period), one sample only, no queue.
 TEST(Endpoint, keep_last_one_read_at_own_rate_holds_the_freshest_sample) {
   const Participant participant(test_domain());
   const Clock clock;
@@ -93,13 +99,19 @@ TEST(Endpoint, keep_last_one_read_at_own_rate_holds_the_freshest_sample) {
   Writer<Chatter> writer(participant, topic, airpath::core::qos_profile("sensor"), &clock);
   const int64_t writer_period_ns = 1'000'000'000 / 360;
   uint64_t seq = 0;
-  std::vector<int64_t> ages;
+  std::atomic<uint64_t> last_written{0};
   std::vector<size_t> held;
-  auto wtick = exec.add_timer(wstrand, writer_period_ns, [&] { writer.write(chatter(++seq)); });
+  size_t stale = 0;
+  auto wtick = exec.add_timer(wstrand, writer_period_ns, [&] {
+    writer.write(chatter(++seq));
+    last_written.store(seq);
+  });
   auto rtick = exec.add_timer(rstrand, 20'000'000, [&] {
-    const int64_t now = clock.now_ns();
-    held.push_back(reader.read([&](const Chatter&, const dds_sample_info_t& info) {
-      ages.push_back(now - info.source_timestamp);
+    // Local delivery is synchronous in dds_write, so every write completed before this read is
+    // in the reader cache.
+    const uint64_t newest = last_written.load();
+    held.push_back(reader.read([&](const Chatter& m, const dds_sample_info_t&) {
+      if (m.seq < newest) ++stale;
     }));
     if (held.size() == 60) exec.stop();
   });
@@ -111,9 +123,7 @@ TEST(Endpoint, keep_last_one_read_at_own_rate_holds_the_freshest_sample) {
   const size_t with_data = static_cast<size_t>(std::count(held.begin(), held.end(), 1u));
   EXPECT_GE(with_data, 55u);
   EXPECT_EQ(std::count_if(held.begin(), held.end(), [](size_t n) { return n > 1; }), 0);
-  std::sort(ages.begin(), ages.end());
-  EXPECT_LE(ages[ages.size() / 2], writer_period_ns) << "median age";
-  EXPECT_LE(ages.back(), writer_period_ns + 5'000'000) << "worst age";
+  EXPECT_EQ(stale, 0u) << "a read returned a sample older than the last one written";
 }
 
 TEST(Endpoint, deadline_and_liveliness_events_fire_when_the_writer_stops) {

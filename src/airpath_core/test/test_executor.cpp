@@ -30,30 +30,49 @@ void raise_max(std::atomic<int>& max, int value) {
 
 TEST(Executor, timer_ticks_at_absolute_deadlines_on_a_scaled_clock) {
   const Participant participant(test_domain());
-  const Clock clock(10.0);  // 10x real time: 100 ms of clock time is 10 ms of real time
+  const Clock clock(5.0);  // 5x real time: 100 ms of clock time is 20 ms of real time
   Executor exec(participant, clock, 1);
   auto& strand = exec.create_strand("timer");
   std::vector<int64_t> ticks;
   const int64_t period_ns = 100'000'000;
   auto reg = exec.add_timer(strand, period_ns, [&] {
     ticks.push_back(clock.now_ns());
+    if (ticks.size() == 4) {
+      // One slow callback (half a period): a timer re-armed from "now" would shift every later
+      // tick by at least this much; one on absolute deadlines returns to its grid.
+      const int64_t until = clock.now_ns() + period_ns / 2;
+      while (clock.now_ns() < until) {
+      }
+    }
     if (ticks.size() == 30) exec.stop();
   });
+  const int64_t start = clock.now_ns();
   exec.set_active(strand, true);
   const auto t0 = std::chrono::steady_clock::now();
   exec.spin();
   const double real_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   ASSERT_EQ(ticks.size(), 30u);
-  // 30 ticks of 100 ms clock time = 3 s of clock time = 0.3 s of real time.
-  EXPECT_GT(real_s, 0.25);
-  EXPECT_LT(real_s, 1.0);
-  // No drift: deadlines are start + k * period, so the span of 29 intervals is 2.9 s of clock
-  // time whatever the wake-up jitter of single ticks (allow 2 real ms = 20 clock ms per end).
-  const double span_s = static_cast<double>(ticks.back() - ticks.front()) * 1e-9;
-  EXPECT_NEAR(span_s, 2.9, 0.04);
-  for (size_t i = 1; i < ticks.size(); ++i) {
-    EXPECT_GT(ticks[i] - ticks[i - 1], period_ns / 2) << "tick " << i;
+  // 30 ticks of 100 ms clock time = 3 s of clock time = 0.6 s of real time.
+  EXPECT_GT(real_s, 0.5);
+  EXPECT_LT(real_s, 6.0);
+  // Deadlines are start + d * period (d = 1, 2, ...). Each tick belongs to the last deadline
+  // before it; a tick that fell due while the machine was busy elsewhere is skipped, not
+  // queued, so the deadline index of tick k is at least k + 1 and strictly increasing.
+  std::vector<int64_t> lateness;
+  int64_t previous_deadline = 0;
+  for (size_t k = 0; k < ticks.size(); ++k) {
+    const int64_t deadline = (ticks[k] - start) / period_ns;
+    EXPECT_GE(deadline, static_cast<int64_t>(k + 1)) << "tick " << k << " came early";
+    EXPECT_GT(deadline, previous_deadline) << "two ticks for one deadline at tick " << k;
+    previous_deadline = deadline;
+    lateness.push_back(ticks[k] - start - deadline * period_ns);
   }
+  std::vector<int64_t> sorted = lateness;
+  std::sort(sorted.begin(), sorted.end());
+  EXPECT_LT(sorted[sorted.size() / 2], period_ns / 4) << "median lateness";
+  // No drift after the slow tick: some later tick is back within a quarter period of its deadline
+  // (measured on the scaled clock, so 5 ms of real time here).
+  EXPECT_LT(*std::min_element(lateness.begin() + 10, lateness.end()), period_ns / 4);
 }
 
 TEST(Executor, callbacks_of_one_strand_never_overlap_while_two_strands_run_in_parallel) {

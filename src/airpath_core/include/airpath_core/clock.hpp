@@ -8,16 +8,17 @@
 namespace airpath::core {
 
 /// The time base of a host: wall-clock ns since the Unix epoch, optionally running 'rate'
-/// times faster than real time from a shared epoch.
+/// times faster than real time from an epoch.
 ///
-/// now() = epoch_ns + rate * (steady_now - steady_at_epoch). With rate 1 and the epoch taken
-/// at construction it is the system clock made monotonic, so stamps compare across hosts
-/// (with NTP). Processes of one deploy get the same epoch from the supervisor, so their scaled
-/// clocks agree. Every timer, time stamp and source timestamp goes through one Clock.
+/// The clock reads 'epoch_ns' at wall time 'epoch_ns' and then advances 'rate' times faster
+/// than the steady clock: now() = epoch_ns + rate * (steady_now - steady time of the epoch).
+/// With rate 1 it is the system clock made monotonic, so stamps compare across hosts (with NTP).
+/// Processes of one deploy get the same epoch from the supervisor, so their scaled clocks agree
+/// whenever each started. Every timer, time stamp and source timestamp goes through one Clock.
 class Clock {
  public:
-  /// A clock at 'rate' x real time whose now() equals 'epoch_ns' at the moment of construction
-  /// (epoch_ns < 0: the current system time).
+  /// A clock at 'rate' x real time that read 'epoch_ns' at wall time 'epoch_ns'
+  /// (epoch_ns < 0: now).
   explicit Clock(double rate = 1.0, int64_t epoch_ns = -1);
 
   /// Current time, ns.

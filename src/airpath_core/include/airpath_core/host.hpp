@@ -47,6 +47,7 @@ class Host {
   std::vector<const ComponentFactory*> factories_;
   std::atomic<Executor*> executor_{nullptr};
   std::atomic<int> exit_code_{kExitOk};
+  std::atomic<bool> stop_requested_{false};  ///< a stop() before the executor existed counts
 };
 
 }  // namespace airpath::core

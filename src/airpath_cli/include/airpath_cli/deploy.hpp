@@ -1,0 +1,98 @@
+// Copyright 2026 airpath developers. Apache-2.0.
+#ifndef AIRPATH_CLI__DEPLOY_HPP_
+#define AIRPATH_CLI__DEPLOY_HPP_
+
+#include <dds/dds.h>
+
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "airpath_core/component_index.hpp"
+#include "airpath_core/host.hpp"
+
+namespace airpath::cli {
+
+/// A problem with a deploy file, located at a 1-based line (0: the file as a whole).
+///
+/// what() is the one line the CLI prints: "FILE:LINE: message" ("FILE: message" without a line).
+class DeployError : public std::runtime_error {
+ public:
+  DeployError(const std::string& file, int line, const std::string& message);
+  const std::string& file() const noexcept { return file_; }
+  int line() const noexcept { return line_; }
+  /// The message without the location.
+  const std::string& message() const noexcept { return message_; }
+
+ private:
+  std::string file_;
+  int line_;
+  std::string message_;
+};
+
+/// One `--set instance.param=value` of the command line.
+struct ParamOverride {
+  std::string instance;
+  std::string param;
+  std::string value;  ///< YAML text, e.g. "0.5", "hello", "[1, 2]"
+
+  /// Parses "instance.param=value" (the last '.' before the '=' splits instance and param).
+  /// Throws std::invalid_argument with a one-line message.
+  static ParamOverride parse(std::string_view text);
+  /// The text as given: "instance.param=value".
+  std::string text() const { return instance + "." + param + "=" + value; }
+};
+
+/// One process of a deploy and the machine it belongs to.
+struct DeployProcess {
+  core::ProcessSpec spec;
+  std::string host;  ///< empty or "localhost": any machine
+  int line = 0;      ///< line of the process name
+};
+
+/// A deploy file after structural validation: every key known, every value of the right type,
+/// instance names unique across the deploy, QoS overrides well formed, --set applied.
+struct Deploy {
+  std::string file;                               ///< path as given (used in messages)
+  dds_domainid_t domain_id = DDS_DOMAIN_DEFAULT;  ///< DDS_DOMAIN_DEFAULT: from the Cyclone config
+  std::string cyclone_config;                     ///< absolute path; empty when not set
+  double clock_rate = 1.0;                        ///< simulated time speed-up over real time
+  std::vector<DeployProcess> processes;           ///< in file order
+  int processes_line = 0;                         ///< line of the `processes` key
+
+  /// The process called 'name', or nullptr.
+  const DeployProcess* find(std::string_view name) const;
+  /// Names of all processes, comma-separated, for messages.
+  std::string process_names() const;
+  /// The process specs, in file order.
+  std::vector<core::ProcessSpec> specs() const;
+};
+
+/// Reads and validates the deploy file 'path' and applies 'overrides'; nothing is loaded or
+/// started. Throws DeployError on the first problem.
+Deploy load_deploy(const std::string& path, const std::vector<ParamOverride>& overrides = {});
+
+/// As load_deploy(), on YAML 'text'; 'file' names it in errors and is the base of a relative
+/// cyclone_config.
+Deploy parse_deploy(const std::string& text, const std::string& file,
+                    const std::vector<ParamOverride>& overrides = {});
+
+/// Loads the component type of every instance of 'process' from 'index' and validates its
+/// parameters and QoS overrides. Throws DeployError at the instance's line (unknown type
+/// listing the known ones, missing library, bad parameters).
+void check_components(const Deploy& deploy, const DeployProcess& process,
+                      const core::ComponentIndex& index);
+
+/// Whether a process placed on 'host' runs on the machine called 'hostname': 'host' empty,
+/// "localhost", equal to 'hostname' or to its first label ("robot" for "robot.lab").
+bool runs_on(std::string_view host, std::string_view hostname);
+
+/// The processes of 'deploy' that run on 'hostname', in file order.
+std::vector<const DeployProcess*> local_processes(const Deploy& deploy,
+                                                  std::string_view hostname);
+
+}  // namespace airpath::cli
+
+#endif  // AIRPATH_CLI__DEPLOY_HPP_

@@ -1,0 +1,455 @@
+// Copyright 2026 airpath developers. Apache-2.0.
+#include "airpath_cli/deploy.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <initializer_list>
+#include <map>
+#include <sstream>
+#include <utility>
+
+#include "airpath_core/qos.hpp"
+#include "airpath_core/yaml_util.hpp"
+
+namespace airpath::cli {
+namespace fs = std::filesystem;
+namespace {
+
+using core::line_of;
+
+/// The highest domain id Cyclone's default port mapping accepts.
+constexpr int64_t kMaxDomainId = 230;
+
+std::string join(const std::vector<std::string>& items) {
+  std::string out;
+  for (const auto& item : items) {
+    out += out.empty() ? item : ", " + item;
+  }
+  return out;
+}
+
+std::string join(std::initializer_list<const char*> items) {
+  std::string out;
+  for (const char* item : items) {
+    out += out.empty() ? std::string(item) : std::string(", ") + item;
+  }
+  return out;
+}
+
+/// One entry of a YAML map, with the line of its key.
+struct Entry {
+  std::string key;
+  YAML::Node value;
+  int line;
+};
+
+/// A copy of 'node' without file positions, so errors about a --set value point at the
+/// instance instead of line 1 of the command-line text.
+YAML::Node without_marks(const YAML::Node& node) {
+  switch (node.Type()) {
+    case YAML::NodeType::Scalar: {
+      YAML::Node out(node.Scalar());
+      out.SetTag(node.Tag());
+      return out;
+    }
+    case YAML::NodeType::Sequence: {
+      YAML::Node out(YAML::NodeType::Sequence);
+      for (const auto& item : node) {
+        out.push_back(without_marks(item));
+      }
+      return out;
+    }
+    case YAML::NodeType::Map: {
+      YAML::Node out(YAML::NodeType::Map);
+      for (const auto& kv : node) {
+        out[without_marks(kv.first)] = without_marks(kv.second);
+      }
+      return out;
+    }
+    default:
+      return YAML::Node(YAML::NodeType::Null);
+  }
+}
+
+class Parser {
+ public:
+  explicit Parser(std::string file) : file_(std::move(file)) {}
+
+  [[noreturn]] void fail(int line, const std::string& message) const {
+    throw DeployError(file_, line, message);
+  }
+
+  /// The entries of the map 'node' (the value of the key at 'key_line'), in file order.
+  /// Rejects a non-map, keys that are not plain names, duplicate keys (yaml-cpp keeps both in
+  /// iteration but lookups see only the first) and, unless 'expected' is empty, unknown keys.
+  std::vector<Entry> entries(const YAML::Node& node, int key_line, const std::string& what,
+                             const std::string& shape, const std::string& noun,
+                             const std::string& in,
+                             std::initializer_list<const char*> expected = {}) const {
+    if (!node.IsMap()) {
+      fail(node.IsNull() ? key_line : line_of(node),
+           what + " must be a map of " + shape + (node.IsNull() ? ", got nothing" : ""));
+    }
+    std::vector<Entry> out;
+    std::map<std::string, int> first_line;
+    for (const auto& kv : node) {
+      const int line = line_of(kv.first);
+      if (!kv.first.IsScalar()) {
+        fail(line, "keys of " + what + " must be plain names");
+      }
+      const std::string key = kv.first.Scalar();
+      if (expected.size() > 0) {
+        bool known = false;
+        for (const char* e : expected) {
+          known = known || key == e;
+        }
+        if (!known) {
+          fail(line, "unknown key '" + key + "' in " + in + " (expected: " + join(expected) + ")");
+        }
+      }
+      if (const auto [it, inserted] = first_line.emplace(key, line); !inserted) {
+        fail(line, "duplicate " + noun + " '" + key + "' in " + in + " (first at line " +
+                     std::to_string(it->second) + ")");
+      }
+      out.push_back({key, kv.second, line});
+    }
+    return out;
+  }
+
+  /// The scalar value of 'entry' as T; 'what' names the setting in the message.
+  template <class T>
+  T scalar(const Entry& entry, const std::string& what) const {
+    if (entry.value.IsNull()) {
+      fail(entry.line, "'" + what + "' must be " + core::yaml_type_name<T>() + ", got nothing");
+    }
+    try {
+      return core::scalar_as<T>(entry.value, what);
+    } catch (const core::ConfigError& e) {
+      fail(e.line() > 0 ? e.line() : entry.line, e.what());
+    }
+  }
+
+  /// Rejects duplicate keys anywhere inside the free-form tree 'node' (parameters, QoS).
+  void check_unique_keys(const YAML::Node& node, const std::string& where) const {
+    if (node.IsMap()) {
+      std::map<std::string, int> first_line;
+      for (const auto& kv : node) {
+        const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : std::string("<map>");
+        const auto [it, inserted] = first_line.emplace(key, line_of(kv.first));
+        if (!inserted) {
+          fail(line_of(kv.first), "duplicate key '" + key + "' in " + where + " (first at line " +
+                                    std::to_string(it->second) + ")");
+        }
+        check_unique_keys(kv.second, where);
+      }
+    } else if (node.IsSequence()) {
+      for (const auto& item : node) {
+        check_unique_keys(item, where);
+      }
+    }
+  }
+
+  Deploy parse(const YAML::Node& root, const std::vector<ParamOverride>& overrides);
+
+ private:
+  DeployProcess parse_process(const Entry& entry, const Deploy& deploy) const;
+  core::InstanceSpec parse_instance(const Entry& entry) const;
+  void apply(Deploy& deploy, const ParamOverride& set) const;
+
+  std::string file_;
+};
+
+Deploy Parser::parse(const YAML::Node& root, const std::vector<ParamOverride>& overrides) {
+  Deploy deploy;
+  deploy.file = file_;
+  if (root.IsNull()) {
+    fail(1, "the deploy file is empty: it needs at least 'processes'");
+  }
+  const auto top = entries(root, 1, "a deploy file", "settings", "key", "the deploy file",
+                           {"domain_id", "cyclone_config", "clock_rate", "processes"});
+  const Entry* processes = nullptr;
+  for (const auto& e : top) {
+    if (e.key == "domain_id") {
+      const auto id = scalar<int64_t>(e, "domain_id");
+      if (id < 0 || id > kMaxDomainId) {
+        fail(e.line, "'domain_id' must be in 0.." + std::to_string(kMaxDomainId) + ", got " +
+                       std::to_string(id));
+      }
+      deploy.domain_id = static_cast<dds_domainid_t>(id);
+    } else if (e.key == "cyclone_config") {
+      const auto text = scalar<std::string>(e, "cyclone_config");
+      fs::path path(text);
+      if (path.is_relative()) {
+        path = fs::path(file_).parent_path() / path;
+      }
+      std::error_code ec;
+      path = fs::absolute(path, ec).lexically_normal();
+      if (ec || !fs::is_regular_file(path, ec)) {
+        fail(e.line, "cyclone_config '" + text + "' not found (looked for " + path.string() +
+                       "; a relative path starts at the deploy file's folder)");
+      }
+      deploy.cyclone_config = path.string();
+    } else if (e.key == "clock_rate") {
+      deploy.clock_rate = scalar<double>(e, "clock_rate");
+      if (!std::isfinite(deploy.clock_rate) || deploy.clock_rate <= 0.0) {
+        fail(e.line, "'clock_rate' must be a finite number > 0, got '" + e.value.Scalar() + "'");
+      }
+    } else {
+      processes = &e;
+    }
+  }
+  if (processes == nullptr) {
+    fail(1, "the deploy file has no 'processes' (add processes: {NAME: {components: ...}})");
+  }
+  deploy.processes_line = processes->line;
+  const auto procs = entries(processes->value, processes->line, "'processes'",
+                             "process name: {host, threads, components}", "process name",
+                             "'processes'");
+  if (procs.empty()) {
+    fail(processes->line, "'processes' is empty: add at least one process");
+  }
+  // Instance names are global: remaps, --set and logs name instances without their process.
+  std::map<std::string, std::pair<std::string, int>> instance_at;
+  for (const auto& p : procs) {
+    DeployProcess process = parse_process(p, deploy);
+    for (const auto& inst : process.spec.instances) {
+      const auto [it, inserted] = instance_at.try_emplace(inst.name, p.key, inst.line);
+      if (!inserted) {
+        fail(inst.line, "duplicate instance name '" + inst.name + "' (already in process '" +
+                          it->second.first + "' at line " + std::to_string(it->second.second) +
+                          "); instance names must be unique in a deploy");
+      }
+    }
+    deploy.processes.push_back(std::move(process));
+  }
+  for (const auto& set : overrides) {
+    apply(deploy, set);
+  }
+  return deploy;
+}
+
+DeployProcess Parser::parse_process(const Entry& entry, const Deploy& deploy) const {
+  DeployProcess process;
+  process.line = entry.line;
+  process.spec.name = entry.key;
+  process.spec.clock_rate = deploy.clock_rate;
+  process.spec.domain_id = deploy.domain_id;
+  const std::string in = "process '" + entry.key + "'";
+  const auto keys = entries(entry.value, entry.line, in, "settings (host, threads, components)",
+                            "key", in, {"host", "threads", "components"});
+  const Entry* components = nullptr;
+  for (const auto& e : keys) {
+    const std::string what = "processes." + entry.key + "." + e.key;
+    if (e.key == "host") {
+      process.host = scalar<std::string>(e, what);
+    } else if (e.key == "threads") {
+      const auto threads = scalar<uint32_t>(e, what);
+      if (threads < 1) {
+        fail(e.line, "'" + what + "' must be >= 1 (1 runs callbacks on the main thread)");
+      }
+      process.spec.threads = threads;
+    } else {
+      components = &e;
+    }
+  }
+  if (components == nullptr) {
+    fail(entry.line, in + " has no 'components' (add components: {NAME: {type: TYPE}})");
+  }
+  const auto instances =
+    entries(components->value, components->line, "'processes." + entry.key + ".components'",
+            "instance name: {type, params, remap, qos}", "instance name", in);
+  if (instances.empty()) {
+    fail(components->line, in + " has no components: add at least one instance");
+  }
+  for (const auto& e : instances) {
+    process.spec.instances.push_back(parse_instance(e));
+  }
+  return process;
+}
+
+core::InstanceSpec Parser::parse_instance(const Entry& entry) const {
+  core::InstanceSpec inst;
+  inst.name = entry.key;
+  inst.line = entry.line;
+  const std::string in = "instance '" + entry.key + "'";
+  const auto keys = entries(entry.value, entry.line, in, "settings (type, params, remap, qos)",
+                            "key", in, {"type", "params", "remap", "qos"});
+  bool has_type = false;
+  for (const auto& e : keys) {
+    const std::string what = entry.key + "." + e.key;
+    if (e.key == "type") {
+      inst.type = scalar<std::string>(e, what);
+      has_type = !inst.type.empty();
+    } else if (e.key == "params") {
+      if (!e.value.IsNull() && !e.value.IsMap()) {
+        fail(line_of(e.value), "'" + what + "' must be a map of parameter: value");
+      }
+      check_unique_keys(e.value, "the params of " + in);
+      inst.params = e.value;
+    } else if (e.key == "remap") {
+      if (e.value.IsNull()) {
+        continue;
+      }
+      for (const auto& r : entries(e.value, e.line, "'" + what + "'", "topic: new topic",
+                                   "remapped topic", "the remap of " + in)) {
+        inst.remap[r.key] = scalar<std::string>(r, what + "." + r.key);
+      }
+    } else {
+      if (e.value.IsNull()) {
+        continue;
+      }
+      for (const auto& q : entries(e.value, e.line, "'" + what + "'", "topic: {policy: value}",
+                                   "topic", "the qos of " + in)) {
+        check_unique_keys(q.value, "the qos of " + in + " for topic '" + q.key + "'");
+        // The component chooses the profile only when it runs; the keys and values can be
+        // checked now against any base profile ("events" sets no deadline or filter).
+        try {
+          (void)core::apply_qos_overrides(core::qos_profile("events"), q.value);
+        } catch (const core::ConfigError& err) {
+          fail(err.line() > 0 ? err.line() : q.line,
+               in + ": qos for topic '" + q.key + "': " + err.what());
+        }
+        inst.qos[q.key] = q.value;
+      }
+    }
+  }
+  if (!has_type) {
+    fail(entry.line, in + " has no 'type' (add type: COMPONENT_TYPE; 'airpath components' "
+                          "lists them)");
+  }
+  return inst;
+}
+
+void Parser::apply(Deploy& deploy, const ParamOverride& set) const {
+  std::vector<std::string> names;
+  for (auto& process : deploy.processes) {
+    for (auto& inst : process.spec.instances) {
+      names.push_back(inst.name);
+      if (inst.name != set.instance) {
+        continue;
+      }
+      YAML::Node value;
+      try {
+        value = without_marks(YAML::Load(set.value));
+      } catch (const YAML::Exception& e) {
+        fail(deploy.processes_line, "--set '" + set.text() + "': the value is not YAML (" +
+                                      e.msg + ")");
+      }
+      if (!inst.params.IsMap()) {
+        inst.params = YAML::Node(YAML::NodeType::Map);
+      }
+      inst.params[set.param] = value;
+      return;
+    }
+  }
+  fail(deploy.processes_line, "--set '" + set.text() + "' names no instance of this deploy "
+                              "(instances: " + join(names) + ")");
+}
+
+}  // namespace
+
+DeployError::DeployError(const std::string& file, int line, const std::string& message)
+: std::runtime_error(file + (line > 0 ? ":" + std::to_string(line) : std::string()) + ": " +
+                     message),
+  file_(file), line_(line), message_(message) {}
+
+ParamOverride ParamOverride::parse(std::string_view text) {
+  const auto eq = text.find('=');
+  const auto dot = text.substr(0, eq).rfind('.');
+  if (eq == std::string_view::npos || dot == std::string_view::npos || dot == 0 ||
+      dot + 1 == eq) {
+    throw std::invalid_argument("--set '" + std::string(text) +
+                                "': expected INSTANCE.PARAM=VALUE, e.g. talker.period_s=0.5");
+  }
+  return {std::string(text.substr(0, dot)), std::string(text.substr(dot + 1, eq - dot - 1)),
+          std::string(text.substr(eq + 1))};
+}
+
+const DeployProcess* Deploy::find(std::string_view name) const {
+  for (const auto& p : processes) {
+    if (p.spec.name == name) {
+      return &p;
+    }
+  }
+  return nullptr;
+}
+
+std::string Deploy::process_names() const {
+  std::vector<std::string> names;
+  for (const auto& p : processes) {
+    names.push_back(p.spec.name);
+  }
+  return join(names);
+}
+
+std::vector<core::ProcessSpec> Deploy::specs() const {
+  std::vector<core::ProcessSpec> out;
+  for (const auto& p : processes) {
+    out.push_back(p.spec);
+  }
+  return out;
+}
+
+Deploy parse_deploy(const std::string& text, const std::string& file,
+                    const std::vector<ParamOverride>& overrides) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::ParserException& e) {
+    throw DeployError(file, e.mark.line >= 0 ? e.mark.line + 1 : 0, "not valid YAML: " + e.msg);
+  }
+  return Parser(file).parse(root, overrides);
+}
+
+Deploy load_deploy(const std::string& path, const std::vector<ParamOverride>& overrides) {
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) {
+    throw DeployError(path, 0, "no such deploy file");
+  }
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  if (!in) {
+    throw DeployError(path, 0, "cannot read the deploy file");
+  }
+  return parse_deploy(text.str(), path, overrides);
+}
+
+void check_components(const Deploy& deploy, const DeployProcess& process,
+                      const core::ComponentIndex& index) {
+  for (const auto& inst : process.spec.instances) {
+    const core::ComponentFactory* factory = nullptr;
+    try {
+      factory = &index.load(inst.type);
+    } catch (const core::ConfigError& e) {
+      throw DeployError(deploy.file, inst.line, "instance '" + inst.name + "': " + e.what());
+    }
+    try {
+      factory->validate(inst.params);
+    } catch (const core::ConfigError& e) {
+      throw DeployError(deploy.file, e.line() > 0 ? e.line() : inst.line,
+                        "instance '" + inst.name + "' (" + inst.type + "): " + e.what());
+    }
+  }
+}
+
+bool runs_on(std::string_view host, std::string_view hostname) {
+  return host.empty() || host == "localhost" || host == hostname ||
+         host == hostname.substr(0, hostname.find('.'));
+}
+
+std::vector<const DeployProcess*> local_processes(const Deploy& deploy,
+                                                  std::string_view hostname) {
+  std::vector<const DeployProcess*> out;
+  for (const auto& p : deploy.processes) {
+    if (runs_on(p.host, hostname)) {
+      out.push_back(&p);
+    }
+  }
+  return out;
+}
+
+}  // namespace airpath::cli

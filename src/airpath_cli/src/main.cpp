@@ -1,0 +1,237 @@
+// Copyright 2026 airpath developers. Apache-2.0.
+// The `airpath` command: built-in verbs through CLI11, any other verb X as the executable
+// `airpath-X` found next to this binary or in <prefix>/lib/airpath (git-style), so packages add
+// verbs without touching this one.
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+
+#include <cerrno>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <iostream>
+#include <set>
+#include <sstream>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "airpath_core/host.hpp"
+#include "commands.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr std::string_view kBuiltinVerbs[] = {"run", "components", "topic"};
+/// Environment variable that hands `--domain` to an external verb.
+constexpr const char* kDomainEnv = "AIRPATH_DOMAIN_ID";
+
+bool is_builtin(std::string_view verb) {
+  for (const auto v : kBuiltinVerbs) {
+    if (verb == v) {
+      return true;
+    }
+  }
+  return false;
+}
+
+/// Folders searched for `airpath-<verb>`: this binary's folder, its <prefix>/lib/airpath, then
+/// <prefix>/lib/airpath of every prefix in AIRPATH_PREFIX_PATH, CMAKE_PREFIX_PATH and
+/// AMENT_PREFIX_PATH. Existing folders only, without duplicates, in search order.
+std::vector<fs::path> verb_dirs() {
+  std::vector<fs::path> candidates;
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    candidates.push_back(exe.parent_path());
+    candidates.push_back(exe.parent_path().parent_path() / "lib" / "airpath");
+  }
+  for (const char* var : {"AIRPATH_PREFIX_PATH", "CMAKE_PREFIX_PATH", "AMENT_PREFIX_PATH"}) {
+    const char* value = std::getenv(var);
+    std::stringstream ss(value != nullptr ? value : "");
+    std::string prefix;
+    while (std::getline(ss, prefix, ':')) {
+      if (!prefix.empty()) {
+        candidates.push_back(fs::path(prefix) / "lib" / "airpath");
+      }
+    }
+  }
+  std::vector<fs::path> dirs;
+  std::set<fs::path> seen;
+  for (const auto& dir : candidates) {
+    const fs::path canonical = fs::weakly_canonical(dir, ec);
+    if (!ec && fs::is_directory(canonical, ec) && seen.insert(canonical).second) {
+      dirs.push_back(canonical);
+    }
+  }
+  return dirs;
+}
+
+bool is_executable(const fs::path& path) {
+  std::error_code ec;
+  return fs::is_regular_file(path, ec) && access(path.c_str(), X_OK) == 0;
+}
+
+/// Names X of every `airpath-X` executable in the verb folders.
+std::set<std::string> external_verbs() {
+  std::set<std::string> verbs;
+  for (const auto& dir : verb_dirs()) {
+    std::error_code ec;
+    for (const auto& entry : fs::directory_iterator(dir, ec)) {
+      const std::string name = entry.path().filename().string();
+      if (name.rfind("airpath-", 0) == 0 && name.size() > 8 && is_executable(entry.path())) {
+        verbs.insert(name.substr(8));
+      }
+    }
+  }
+  return verbs;
+}
+
+std::string verb_list() {
+  std::string out;
+  for (const auto v : kBuiltinVerbs) {
+    out += (out.empty() ? "" : ", ") + std::string(v);
+  }
+  for (const auto& v : external_verbs()) {
+    out += ", " + v;
+  }
+  return out;
+}
+
+/// Replaces this process with `airpath-<verb> args...`; returns an exit code if it cannot.
+int exec_external(const std::string& verb, int argc, char** argv, const char* domain) {
+  for (const auto& dir : verb_dirs()) {
+    const fs::path path = dir / ("airpath-" + verb);
+    if (!is_executable(path)) {
+      continue;
+    }
+    if (domain != nullptr) {
+      setenv(kDomainEnv, domain, 1);
+    }
+    std::vector<char*> args{const_cast<char*>(path.c_str())};
+    for (int i = 0; i < argc; ++i) {
+      args.push_back(argv[i]);
+    }
+    args.push_back(nullptr);
+    execv(path.c_str(), args.data());
+    std::cerr << "airpath: cannot run " << path.string() << ": " << std::strerror(errno) << '\n';
+    return 126;
+  }
+  std::cerr << "airpath: '" << verb << "' is not an airpath verb (verbs: " << verb_list()
+            << "; no airpath-" << verb << " next to airpath or in <prefix>/lib/airpath). Run "
+            << "with --help for more information.\n";
+  return airpath::core::kExitBadInput;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  // The first word that is not an option or the value of --domain is the verb.
+  const char* domain_arg = nullptr;
+  for (int i = 1; i < argc; ++i) {
+    const std::string_view arg = argv[i];
+    if (arg == "--domain" && i + 1 < argc) {
+      domain_arg = argv[++i];
+    } else if (arg.rfind("--domain=", 0) == 0) {
+      domain_arg = argv[i] + 9;
+    } else if (!arg.empty() && arg[0] == '-') {
+      continue;
+    } else if (is_builtin(arg)) {
+      break;
+    } else {
+      return exec_external(std::string(arg), argc - i - 1, argv + i + 1, domain_arg);
+    }
+  }
+
+  CLI::App app{"Runs deploys of airpath components and inspects the DDS bus.", "airpath"};
+  app.require_subcommand(1);
+  app.fallthrough();
+  dds_domainid_t domain = DDS_DOMAIN_DEFAULT;
+  auto* domain_option =
+    app.add_option("--domain", domain,
+                   "DDS domain id (default: the Cyclone configuration's, usually 0); for 'run' "
+                   "it overrides the deploy's domain_id")
+      ->check(CLI::Range(0, 230));
+
+  airpath::cli::RunOptions run;
+  auto* run_cmd = app.add_subcommand(
+    "run", "Run a deploy: every process of this machine as supervised child processes, or one "
+           "process here with --process");
+  run_cmd->add_option("deploy", run.deploy, "Deploy YAML file")->required();
+  run_cmd->add_option("--process", run.process, "Run only this process, in this OS process");
+  run_cmd->add_option("--set", run.sets, "Override a parameter: INSTANCE.PARAM=VALUE (repeatable)")
+    ->allow_extra_args(false);
+  run_cmd->add_option("--duration", run.duration_s,
+                      "Stop after this many seconds of clock time (default: until stopped)")
+    ->check(CLI::NonNegativeNumber);
+
+  std::string component_type;
+  auto* components_cmd = app.add_subcommand(
+    "components", "List the installed component types with their parameters");
+  components_cmd->add_option("type", component_type, "Show only this type");
+
+  auto* topic_cmd = app.add_subcommand("topic", "Inspect topics on the DDS bus");
+  topic_cmd->require_subcommand(1);
+  double list_wait_s = 1.0;
+  auto* list_cmd = topic_cmd->add_subcommand(
+    "list", "Topics seen through discovery, with type and writer and reader counts");
+  list_cmd->add_option("--wait", list_wait_s, "Seconds to collect discovery data")
+    ->capture_default_str()
+    ->check(CLI::NonNegativeNumber);
+
+  std::string topic;
+  double topic_wait_s = 5.0;
+  uint64_t echo_count = 0;
+  auto* echo_cmd = topic_cmd->add_subcommand("echo", "Print the samples of a topic as YAML");
+  echo_cmd->add_option("topic", topic, "Topic name")->required();
+  echo_cmd->add_option("--count", echo_count, "Stop after this many samples (default: never)");
+  echo_cmd->add_option("--wait", topic_wait_s, "Seconds to wait for a writer of the topic")
+    ->capture_default_str()
+    ->check(CLI::NonNegativeNumber);
+
+  size_t hz_window = 10000;
+  double hz_duration_s = 0.0;
+  auto* hz_cmd = topic_cmd->add_subcommand("hz", "Print the reception rate of a topic each second");
+  hz_cmd->add_option("topic", topic, "Topic name")->required();
+  hz_cmd->add_option("--window", hz_window, "Samples the statistics cover")
+    ->capture_default_str()
+    ->check(CLI::Range(static_cast<size_t>(2), static_cast<size_t>(1000000)));
+  hz_cmd->add_option("--duration", hz_duration_s, "Stop after this many seconds (default: never)")
+    ->check(CLI::NonNegativeNumber);
+  hz_cmd->add_option("--wait", topic_wait_s, "Seconds to wait for a writer of the topic")
+    ->capture_default_str()
+    ->check(CLI::NonNegativeNumber);
+
+  // Only on the top-level help: subcommands inherit a footer set before they exist.
+  app.footer("Verbs: " + verb_list() + ". Any other verb X runs airpath-X from next to this "
+             "binary or <prefix>/lib/airpath.");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? airpath::core::kExitOk : airpath::core::kExitBadInput;
+  }
+
+  try {
+    if (run_cmd->parsed()) {
+      if (domain_option->count() > 0) {
+        run.domain = domain;
+      }
+      return airpath::cli::run_deploy(run);
+    }
+    if (components_cmd->parsed()) {
+      return airpath::cli::list_components(component_type);
+    }
+    if (list_cmd->parsed()) {
+      return airpath::cli::topic_list(domain, list_wait_s);
+    }
+    if (echo_cmd->parsed()) {
+      return airpath::cli::topic_echo(domain, topic, echo_count, topic_wait_s);
+    }
+    return airpath::cli::topic_hz(domain, topic, hz_window, hz_duration_s, topic_wait_s);
+  } catch (const std::exception& e) {
+    std::cerr << "airpath: " << e.what() << '\n';
+    return airpath::core::kExitFailure;
+  }
+}

@@ -1,0 +1,340 @@
+// Copyright 2026 airpath developers. Apache-2.0.
+// `airpath run`: one process of a deploy in this OS process, or every process of this machine
+// as supervised children.
+#include <limits.h>
+#include <pthread.h>
+#include <signal.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <chrono>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "airpath_cli/deploy.hpp"
+#include "airpath_core/log.hpp"
+#include "commands.hpp"
+
+namespace airpath::cli {
+namespace {
+
+/// Time the other children get to stop after the first one exits, before SIGKILL.
+constexpr auto kStopGrace = std::chrono::seconds(5);
+
+int64_t wall_now_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+           std::chrono::system_clock::now().time_since_epoch())
+    .count();
+}
+
+std::string this_hostname() {
+  char name[HOST_NAME_MAX + 1] = {};
+  if (gethostname(name, sizeof(name) - 1) != 0) {
+    return {};
+  }
+  return name;
+}
+
+std::string number_text(double value) {
+  std::ostringstream os;
+  os.precision(17);
+  os << value;
+  return os.str();
+}
+
+/// One child process of the supervisor.
+struct Child {
+  std::string name;
+  std::vector<std::string> argv;
+};
+
+/// Shell-style exit code: the exit status, or 128 + the signal that killed the process.
+int exit_code_of(int status) {
+  if (WIFEXITED(status)) {
+    return WEXITSTATUS(status);
+  }
+  if (WIFSIGNALED(status)) {
+    return 128 + WTERMSIG(status);
+  }
+  return core::kExitFailure;
+}
+
+/// Starts every child, forwards SIGINT/SIGTERM to them, and once any child exits stops the
+/// others (SIGTERM, then SIGKILL after kStopGrace or at a second SIGINT/SIGTERM). Returns the
+/// first non-zero exit code of a child, or 0. Blocks only in sigwaitinfo/sigtimedwait (SIGCHLD
+/// included) and reaps with waitpid: no sleeps, no polling.
+int supervise(const std::vector<Child>& children) {
+  auto log = core::make_logger("airpath");
+  // Children must be reaped here even if whoever started us ignored SIGCHLD.
+  struct sigaction dfl {};
+  dfl.sa_handler = SIG_DFL;
+  sigaction(SIGCHLD, &dfl, nullptr);
+  sigset_t signals;
+  sigset_t old_mask;
+  sigemptyset(&signals);
+  sigaddset(&signals, SIGINT);
+  sigaddset(&signals, SIGTERM);
+  sigaddset(&signals, SIGCHLD);
+  sigprocmask(SIG_BLOCK, &signals, &old_mask);
+
+  struct Running {
+    std::string name;
+    int stop_signal = 0;  // the one stop signal it has had, 0 if none yet
+  };
+  std::map<pid_t, Running> running;
+  int result = core::kExitOk;
+  bool stopping = false;
+  bool killed = false;
+  std::chrono::steady_clock::time_point kill_at;
+  // Each child gets one stop signal: a second SIGINT or SIGTERM reaching a host while it tears
+  // down would only race with its exit.
+  auto begin_stop = [&](int sig, bool children_have_it) {
+    if (!stopping) {
+      stopping = true;
+      kill_at = std::chrono::steady_clock::now() + kStopGrace;
+    }
+    for (auto& [pid, child] : running) {
+      if (child.stop_signal == 0 && !children_have_it) {
+        (void)kill(pid, sig);
+      }
+      if (child.stop_signal == 0) {
+        child.stop_signal = sig;
+      }
+    }
+  };
+  auto kill_all = [&] {
+    for (const auto& [pid, child] : running) {
+      log->warn("process '{}' did not stop: sending SIGKILL", child.name);
+      (void)kill(pid, SIGKILL);
+    }
+    killed = true;
+  };
+
+  const pid_t self = getpid();
+  for (const auto& child : children) {
+    std::vector<std::string> args = child.argv;
+    std::vector<char*> argv;
+    for (auto& a : args) {
+      argv.push_back(a.data());
+    }
+    argv.push_back(nullptr);
+    const pid_t pid = fork();
+    if (pid == 0) {
+      // Only async-signal-safe calls until exec.
+      sigprocmask(SIG_SETMASK, &old_mask, nullptr);
+      // A child must not outlive a supervisor that was killed with SIGKILL.
+      prctl(PR_SET_PDEATHSIG, SIGTERM);
+      if (getppid() != self) {
+        _exit(core::kExitFailure);
+      }
+      execv("/proc/self/exe", argv.data());
+      const char message[] = "airpath: cannot exec /proc/self/exe for a child process\n";
+      (void)!write(STDERR_FILENO, message, sizeof(message) - 1);
+      _exit(127);
+    }
+    if (pid < 0) {
+      log->error("cannot start process '{}': {}", child.name, std::strerror(errno));
+      result = core::kExitFailure;
+      begin_stop(SIGTERM, false);
+      break;
+    }
+    running.emplace(pid, Running{child.name});
+    log->info("started process '{}' (pid {})", child.name, pid);
+  }
+
+  while (!running.empty()) {
+    int status = 0;
+    pid_t pid = 0;
+    while ((pid = waitpid(-1, &status, WNOHANG)) > 0) {
+      const auto it = running.find(pid);
+      if (it == running.end()) {
+        continue;
+      }
+      int code = exit_code_of(status);
+      if (WIFSIGNALED(status) && WTERMSIG(status) == it->second.stop_signal) {
+        // Asked to stop before its host was up to handle the signal: stopped as asked.
+        log->info("process '{}' stopped by signal {}", it->second.name, WTERMSIG(status));
+        code = 0;
+      } else if (code == 0) {
+        log->info("process '{}' exited with code 0", it->second.name);
+      } else {
+        log->error("process '{}' exited with code {}", it->second.name, code);
+      }
+      if (code != 0 && result == core::kExitOk) {
+        result = code;
+      }
+      running.erase(it);
+      if (!running.empty() && !stopping) {
+        log->info("stopping the other process(es)");
+      }
+      begin_stop(SIGTERM, false);
+    }
+    if (pid < 0 && errno == ECHILD) {
+      break;
+    }
+    if (running.empty()) {
+      break;
+    }
+    siginfo_t info{};
+    int sig = -1;
+    if (stopping && !killed) {
+      const auto left = kill_at - std::chrono::steady_clock::now();
+      if (left <= std::chrono::nanoseconds::zero()) {
+        kill_all();
+        continue;
+      }
+      const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(left).count();
+      const timespec timeout{static_cast<time_t>(ns / 1000000000),
+                             static_cast<long>(ns % 1000000000)};
+      sig = sigtimedwait(&signals, &info, &timeout);
+    } else {
+      sig = sigwaitinfo(&signals, &info);
+    }
+    if ((sig == SIGINT || sig == SIGTERM) && stopping && !killed) {
+      log->warn("{} again: not waiting any longer", sig == SIGINT ? "SIGINT" : "SIGTERM");
+      kill_all();
+    } else if (sig == SIGINT || sig == SIGTERM) {
+      log->info("{}: stopping all processes", sig == SIGINT ? "SIGINT" : "SIGTERM");
+      // Ctrl-C in a terminal (SI_KERNEL) reached the whole foreground process group, children
+      // included; a kill(2) aimed at the supervisor (SI_USER) is forwarded.
+      begin_stop(sig, info.si_code == SI_KERNEL);
+    }
+  }
+  // Signals that arrived after the last child exited must not kill us once unblocked.
+  const timespec zero{};
+  while (sigtimedwait(&signals, nullptr, &zero) > 0) {
+  }
+  sigprocmask(SIG_SETMASK, &old_mask, nullptr);
+  return result;
+}
+
+/// Runs 'process' in this OS process.
+int run_one(const Deploy& deploy, const DeployProcess& process, double duration_s,
+            const core::ComponentIndex& index) {
+  core::ProcessSpec spec = process.spec;
+  if (const char* epoch = std::getenv(kClockEpochEnv); epoch != nullptr && *epoch != '\0') {
+    char* end = nullptr;
+    errno = 0;
+    const long long value = std::strtoll(epoch, &end, 10);
+    if (errno != 0 || end == epoch || *end != '\0' || value < 0) {
+      std::cerr << "airpath: " << kClockEpochEnv << "='" << epoch
+                << "' is not a time in ns since the Unix epoch; unset it\n";
+      return core::kExitBadInput;
+    }
+    spec.clock_epoch_ns = value;
+  }
+  try {
+    core::Host host(spec, index);
+    return host.run(duration_s);
+  } catch (const core::ConfigError& e) {
+    std::cerr << DeployError(deploy.file, e.line(), e.what()).what() << '\n';
+    return core::kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "airpath: process '" << spec.name << "': " << e.what() << '\n';
+    return core::kExitFailure;
+  }
+}
+
+std::vector<Child> child_commands(const Deploy& deploy,
+                                  const std::vector<const DeployProcess*>& processes,
+                                  const RunOptions& options) {
+  std::error_code ec;
+  std::string exe = std::filesystem::read_symlink("/proc/self/exe", ec).string();
+  if (ec) {
+    exe = "airpath";
+  }
+  std::vector<Child> children;
+  for (const auto* p : processes) {
+    Child child{p->spec.name, {exe}};
+    if (options.domain) {
+      child.argv.insert(child.argv.end(), {"--domain", std::to_string(*options.domain)});
+    }
+    child.argv.insert(child.argv.end(), {"run", deploy.file, "--process", p->spec.name});
+    for (const auto& set : options.sets) {
+      child.argv.insert(child.argv.end(), {"--set", set});
+    }
+    if (options.duration_s > 0.0) {
+      child.argv.insert(child.argv.end(), {"--duration", number_text(options.duration_s)});
+    }
+    children.push_back(std::move(child));
+  }
+  return children;
+}
+
+}  // namespace
+
+int run_deploy(const RunOptions& options) {
+  if (!options.process.empty()) {
+    // Held until the host waits for them: a stop request during start-up then stops the
+    // process cleanly instead of killing it.
+    sigset_t stop_signals;
+    sigemptyset(&stop_signals);
+    sigaddset(&stop_signals, SIGINT);
+    sigaddset(&stop_signals, SIGTERM);
+    pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
+  }
+  std::vector<ParamOverride> sets;
+  try {
+    for (const auto& text : options.sets) {
+      sets.push_back(ParamOverride::parse(text));
+    }
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "airpath run: " << e.what() << '\n';
+    return core::kExitBadInput;
+  }
+  try {
+    Deploy deploy = load_deploy(options.deploy, sets);
+    if (options.domain) {
+      deploy.domain_id = *options.domain;
+      for (auto& p : deploy.processes) {
+        p.spec.domain_id = *options.domain;
+      }
+    }
+    const core::ComponentIndex index;
+    // Before any participant exists: Cyclone reads its configuration once per domain.
+    if (!deploy.cyclone_config.empty()) {
+      setenv("CYCLONEDDS_URI", ("file://" + deploy.cyclone_config).c_str(), 1);
+    }
+    if (!options.process.empty()) {
+      const DeployProcess* process = deploy.find(options.process);
+      if (process == nullptr) {
+        throw DeployError(deploy.file, deploy.processes_line,
+                          "no process '" + options.process + "' in this deploy (processes: " +
+                            deploy.process_names() + ")");
+      }
+      check_components(deploy, *process, index);
+      return run_one(deploy, *process, options.duration_s, index);
+    }
+    const std::string hostname = this_hostname();
+    const auto local = local_processes(deploy, hostname);
+    if (local.empty()) {
+      std::string placed;
+      for (const auto& p : deploy.processes) {
+        placed += (placed.empty() ? "" : ", ") + p.spec.name + " on '" + p.host + "'";
+      }
+      throw DeployError(deploy.file, deploy.processes_line,
+                        "no process of this deploy runs on this machine ('" + hostname +
+                          "'): " + placed + "; start one here anyway with --process NAME");
+    }
+    for (const auto* p : local) {
+      check_components(deploy, *p, index);
+    }
+    if (const char* epoch = std::getenv(kClockEpochEnv); epoch == nullptr || *epoch == '\0') {
+      setenv(kClockEpochEnv, std::to_string(wall_now_ns()).c_str(), 1);
+    }
+    return supervise(child_commands(deploy, local, options));
+  } catch (const DeployError& e) {
+    std::cerr << e.what() << '\n';
+    return core::kExitBadInput;
+  }
+}
+
+}  // namespace airpath::cli
