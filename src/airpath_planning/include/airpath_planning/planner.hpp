@@ -1,0 +1,106 @@
+// Copyright 2026 airpath developers. Apache-2.0.
+#ifndef AIRPATH_PLANNING__PLANNER_HPP_
+#define AIRPATH_PLANNING__PLANNER_HPP_
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "airpath_core/component.hpp"
+#include "airpath_planning/planner_core.hpp"
+
+namespace airpath::planning {
+
+/// Plans a floor trajectory for every finished stroke.
+///
+/// Reads `gesture/stroke` (Gesture, latched) and, when anchoring to the robot, the newest
+/// `robot/pose` (Pose2D, pose profile, read at the stroke's arrival, never queued); writes
+/// `plan/trajectory` (Trajectory, latched: a follower that starts later still receives it) and
+/// `plan/path` (Path, latched: the same samples without timing, for plots). A stroke that cannot
+/// be planned (too few points, no fresh pose) is logged as one error and publishes nothing, so
+/// the follower keeps what it had (at rest, once it finished it).
+/// States: configured = readers and writers exist; active = strokes are planned.
+class Planner : public core::Component {
+ public:
+  struct Config {
+    std::string parametrisation{to_string(PlannerSettings{}.parametrisation)};
+    double min_point_spacing_px = PlannerSettings{}.min_point_spacing_px;
+    std::string scaling{to_string(FloorMapping{}.scaling)};
+    double fit_size_m = FloorMapping{}.fit_size_m;
+    double scale_m_per_px = FloorMapping{}.scale_m_per_px;
+    bool mirror = FloorMapping{}.mirror;
+    std::string anchor{to_string(FloorMapping{}.anchor)};
+    double fixed_x_m = 0.0;
+    double fixed_y_m = 0.0;
+    double fixed_yaw_rad = 0.0;
+    double pose_max_age_s = 0.5;
+    int64_t robot_id = -1;
+    double spacing_m = PlannerSettings{}.spacing_m;
+    uint32_t arc_length_subdivisions =
+      static_cast<uint32_t>(PlannerSettings{}.arc_length_subdivisions);
+    double v_max_m_s = TrajectoryLimits{}.v_max_m_s;
+    double w_max_rad_s = TrajectoryLimits{}.w_max_rad_s;
+    double a_lat_max_m_s2 = TrajectoryLimits{}.a_lat_max_m_s2;
+    double a_accel_m_s2 = TrajectoryLimits{}.a_accel_m_s2;
+    double a_decel_m_s2 = TrajectoryLimits{}.a_decel_m_s2;
+    double curvature_margin = TrajectoryLimits{}.curvature_margin;
+
+    template <class A>
+    void visit(A& a) {
+      a("parametrisation", parametrisation, "", "spline knots: uniform, chord or centripetal");
+      a("min_point_spacing_px", min_point_spacing_px, "px",
+        "drop image points closer than this to the previous one (jitter)");
+      a("scaling", scaling, "", "fit (larger side becomes fit_size_m) or fixed (scale_m_per_px)");
+      a("fit_size_m", fit_size_m, "m", "with scaling fit: the drawing's larger side on the floor");
+      a("scale_m_per_px", scale_m_per_px, "m/px", "with scaling fixed: metres per pixel");
+      a("mirror", mirror, "", "mirror left and right (the camera faces the user)");
+      a("anchor", anchor, "", "robot (start at the robot, up = its heading) or fixed");
+      a("fixed_x_m", fixed_x_m, "m", "with anchor fixed: x of the first point in map");
+      a("fixed_y_m", fixed_y_m, "m", "with anchor fixed: y of the first point in map");
+      a("fixed_yaw_rad", fixed_yaw_rad, "rad",
+        "with anchor fixed: map heading of the drawing's up");
+      a("pose_max_age_s", pose_max_age_s, "s", "with anchor robot: refuse older robot poses");
+      a("robot_id", robot_id, "", "robot_id of robot/pose to anchor to (-1: any, newest)");
+      a("spacing_m", spacing_m, "m", "arc-length step of the trajectory samples");
+      a("arc_length_subdivisions", arc_length_subdivisions, "",
+        "arc-length table steps per spline segment");
+      a("v_max_m_s", v_max_m_s, "m/s", "maximum speed");
+      a("w_max_rad_s", w_max_rad_s, "rad/s", "maximum yaw rate");
+      a("a_lat_max_m_s2", a_lat_max_m_s2, "m/s^2", "maximum lateral acceleration");
+      a("a_accel_m_s2", a_accel_m_s2, "m/s^2", "maximum acceleration");
+      a("a_decel_m_s2", a_decel_m_s2, "m/s^2", "maximum deceleration (positive)");
+      a("curvature_margin", curvature_margin, "", "share of w_max the curvature may use, (0, 1]");
+    }
+    /// Throws ConfigError naming the first bad parameter.
+    void validate() const;
+    /// The core's settings; throws ConfigError like validate().
+    PlannerSettings settings() const;
+  };
+
+  void configure(core::Context& ctx) override;
+  void cleanup() override;
+
+ private:
+  struct AnchorPose {
+    Pose2 pose;
+    std::string frame_id;
+  };
+  void on_stroke(const msg::Gesture& stroke);
+  // The newest usable robot pose, or nullopt after logging why there is none.
+  std::optional<AnchorPose> robot_pose(uint32_t stroke_id);
+  void publish(const msg::Gesture& stroke, const Plan& plan, const std::string& frame_id);
+
+  core::Context* ctx_ = nullptr;
+  Config config_;
+  std::optional<PlannerCore> core_;
+  uint32_t trajectory_id_ = 0;
+  std::unique_ptr<core::Reader<msg::Pose2D>> pose_reader_;
+  std::unique_ptr<core::Reader<msg::Gesture>> stroke_reader_;
+  std::unique_ptr<core::Writer<msg::Trajectory>> trajectory_writer_;
+  std::unique_ptr<core::Writer<msg::Path>> path_writer_;
+};
+
+}  // namespace airpath::planning
+
+#endif  // AIRPATH_PLANNING__PLANNER_HPP_

@@ -1,0 +1,72 @@
+// Copyright 2026 airpath developers. Apache-2.0.
+#include "airpath_planning/planner_core.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+namespace airpath::planning {
+
+void PlannerSettings::validate() const {
+  if (!(std::isfinite(min_point_spacing_px) && min_point_spacing_px >= 0.0)) {
+    throw std::invalid_argument("min_point_spacing_px must be a number >= 0");
+  }
+  if (!(std::isfinite(spacing_m) && spacing_m > 0.0)) {
+    throw std::invalid_argument("spacing_m must be a positive number of metres");
+  }
+  if (arc_length_subdivisions < 1) {
+    throw std::invalid_argument("arc_length_subdivisions must be at least 1");
+  }
+  mapping.validate();
+  limits.validate();
+}
+
+PlannerCore::PlannerCore(PlannerSettings settings) : settings_(std::move(settings)) {
+  settings_.validate();
+}
+
+std::vector<Vec2> drop_jitter(std::span<const Vec2> points, double min_spacing) {
+  std::vector<Vec2> out;
+  out.reserve(points.size());
+  for (const Vec2 p : points) {
+    const bool finite = std::isfinite(p.x) && std::isfinite(p.y);
+    if (!out.empty() && finite && norm(p - out.back()) < min_spacing) {
+      continue;
+    }
+    out.push_back(p);
+  }
+  return out;
+}
+
+Plan PlannerCore::plan(std::span<const Vec2> image_px, const std::optional<Pose2>& robot) const {
+  for (size_t i = 0; i < image_px.size(); ++i) {
+    if (!std::isfinite(image_px[i].x) || !std::isfinite(image_px[i].y)) {
+      // Checked before the mapping, whose bounding box would spread one bad value to all.
+      throw SplineInputError("image point " + std::to_string(i) +
+                             " is not finite; every coordinate must be a number");
+    }
+  }
+  const std::vector<Vec2> kept = drop_jitter(image_px, settings_.min_point_spacing_px);
+  if (kept.size() < 2) {
+    throw SplineInputError("the stroke has " + std::to_string(kept.size()) +
+                           " usable point(s); a path needs at least 2 distinct points");
+  }
+  Plan plan;
+  plan.input_points = image_px.size();
+  const std::vector<Vec2> floor = map_to_floor(kept, settings_.mapping, robot);
+  const ArcLengthTable table(CubicBSpline::interpolate(floor, settings_.parametrisation),
+                             settings_.arc_length_subdivisions);
+  const std::vector<PathSample> path = resample_by_arc_length(table, settings_.spacing_m);
+  plan.trajectory = time_parametrise(path, settings_.limits);
+  plan.floor_points = table.spline().data_points();
+  plan.length_m = table.length();
+  plan.duration_s = plan.trajectory.back().t_s;
+  for (const PathSample& p : path) {
+    plan.max_abs_kappa_1_m = std::max(plan.max_abs_kappa_1_m, std::abs(p.kappa_1_m));
+  }
+  return plan;
+}
+
+}  // namespace airpath::planning
