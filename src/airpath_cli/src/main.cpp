@@ -206,7 +206,7 @@ int main(int argc, char** argv) {
 
   // Only on the top-level help: subcommands inherit a footer set before they exist.
   app.footer("Verbs: " + verb_list() + ". Any other verb X runs airpath-X from next to this "
-             "binary or <prefix>/lib/airpath.");
+             "binary or <prefix>/lib/airpath.\n");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

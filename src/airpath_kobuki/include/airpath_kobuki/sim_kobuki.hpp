@@ -1,0 +1,106 @@
+// Copyright 2026 airpath developers. Apache-2.0.
+#ifndef AIRPATH_KOBUKI__SIM_KOBUKI_HPP_
+#define AIRPATH_KOBUKI__SIM_KOBUKI_HPP_
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "airpath_core/component.hpp"
+#include "airpath_kobuki/sim_core.hpp"
+
+namespace airpath::kobuki {
+
+/// A simulated Kobuki behind a pseudo-terminal: the unchanged KobukiDriver connects to the
+/// pty's slave path (or to the symlink 'pty_link') as to a real robot.
+///
+/// Every 'period_s' (50 Hz) it advances SimKobukiCore, writes one feedback packet to the pty
+/// and publishes the true pose on `sim/ground_truth` (Pose2D, sensor, frame map, source
+/// GROUND_TRUTH) for the mocap simulator and the evaluator; every second `diagnostics`
+/// (Diagnostics, state) with the pty path and counters. 'unplug_at_s' closes the pty (the
+/// robot keeps its last command, as a real one whose cable is pulled) and opens a new one
+/// 'unplug_for_s' later, so reconnecting can be exercised end to end.
+class SimKobuki : public core::Component {
+ public:
+  struct Config {
+    std::string pty_link;
+    uint32_t robot_id = 0;
+    double period_s = 0.02;
+    double x_m = 0.0;
+    double y_m = 0.0;
+    double yaw_rad = 0.0;
+    double latency_s = 0.1;
+    double wheel_lag_s = 0.04;
+    double max_wheel_m_s = kMaxSpeedMS;
+    double linear_accel_m_s2 = 0.5;
+    double linear_decel_m_s2 = 0.6;
+    double angular_accel_rad_s2 = 3.5;
+    double angular_decel_rad_s2 = 4.2;
+    double slip_fraction = 0.0;
+    double gyro_noise_deg_s = 0.05;
+    double gyro_bias_deg_s = 0.0;
+    double gyro_bias_walk_deg_s_per_sqrt_s = 0.002;
+    double gyro_initial_angle_deg = 0.0;
+    double watchdog_s = 0.0;
+    uint32_t initial_left_ticks = 0;
+    uint32_t initial_right_ticks = 0;
+    double battery_v = 16.2;
+    std::string hardware_version = "1.0.4";
+    std::string firmware_version = "1.2.0";
+    std::vector<uint32_t> unique_id = {97713968u, 842422349u, 1361404194u};
+    uint32_t seed = 1;
+    double unplug_at_s = 0.0;
+    double unplug_for_s = 1.0;
+
+    template <class A>
+    void visit(A& a) {
+      a("pty_link", pty_link, "", "symlink to the pty slave for the driver's 'device' (empty: none)");
+      a("robot_id", robot_id, "", "robot id of the published ground truth");
+      a("period_s", period_s, "s", "feedback period (the real robot: 0.02)");
+      a("x_m", x_m, "m", "initial position in map");
+      a("y_m", y_m, "m", "initial position in map");
+      a("yaw_rad", yaw_rad, "rad", "initial heading in map");
+      a("latency_s", latency_s, "s", "actuator dead time from command to wheels");
+      a("wheel_lag_s", wheel_lag_s, "s", "first-order time constant of each wheel (0: none)");
+      a("max_wheel_m_s", max_wheel_m_s, "m/s", "wheel speed saturation");
+      a("linear_accel_m_s2", linear_accel_m_s2, "m/s^2", "speeding-up limit (0: none)");
+      a("linear_decel_m_s2", linear_decel_m_s2, "m/s^2", "braking limit (0: none)");
+      a("angular_accel_rad_s2", angular_accel_rad_s2, "rad/s^2", "yaw acceleration limit (0: none)");
+      a("angular_decel_rad_s2", angular_decel_rad_s2, "rad/s^2", "yaw braking limit (0: none)");
+      a("slip_fraction", slip_fraction, "", "ground moves this fraction less than the wheels");
+      a("gyro_noise_deg_s", gyro_noise_deg_s, "deg/s", "white noise of gyro rate readings, 1 sigma");
+      a("gyro_bias_deg_s", gyro_bias_deg_s, "deg/s", "initial gyro rate bias");
+      a("gyro_bias_walk_deg_s_per_sqrt_s", gyro_bias_walk_deg_s_per_sqrt_s, "deg/s/sqrt(s)",
+        "random walk of the gyro bias");
+      a("gyro_initial_angle_deg", gyro_initial_angle_deg, "deg", "the robot's gyro angle at start");
+      a("watchdog_s", watchdog_s, "s",
+        "firmware stops after this long without a command (0: off; no source says it has one)");
+      a("initial_left_ticks", initial_left_ticks, "ticks", "left encoder at start (0..65535)");
+      a("initial_right_ticks", initial_right_ticks, "ticks", "right encoder at start (0..65535)");
+      a("battery_v", battery_v, "V", "reported battery voltage");
+      a("hardware_version", hardware_version, "", "reported hardware version");
+      a("firmware_version", firmware_version, "", "reported firmware version");
+      a("unique_id", unique_id, "", "reported unique id, three numbers");
+      a("seed", seed, "", "seed of the gyro noise");
+      a("unplug_at_s", unplug_at_s, "s", "close the pty this long after start (0: never)");
+      a("unplug_for_s", unplug_for_s, "s", "open a new pty this long after unplugging");
+    }
+    void validate() const;
+  };
+
+  SimKobuki();
+  ~SimKobuki() override;
+
+  void configure(core::Context& ctx) override;
+  void activate() override;
+  void deactivate() override;
+  void cleanup() override;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace airpath::kobuki
+
+#endif  // AIRPATH_KOBUKI__SIM_KOBUKI_HPP_

@@ -1,0 +1,95 @@
+// Copyright 2026 airpath developers. Apache-2.0.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "airpath_core/host.hpp"
+
+using airpath::core::ComponentIndex;
+using airpath::core::ConfigError;
+
+namespace {
+
+std::string rejection(const char* type, const char* yaml) {
+  try {
+    ComponentIndex().load(type).validate(YAML::Load(yaml));
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+// The host loads both components by registered name from the installed index; their
+// parameters validate with defaults.
+TEST(LoadKobuki, index_lists_and_loads_both_types_with_defaults) {
+  const ComponentIndex index;
+  for (const char* type : {"airpath_kobuki::KobukiDriver", "airpath_kobuki::SimKobuki"}) {
+    const auto& f = index.load(type);
+    EXPECT_EQ(f.type, type);
+    EXPECT_NO_THROW(f.validate(YAML::Node()));
+  }
+  const auto params = index.load("airpath_kobuki::KobukiDriver").describe();
+  ASSERT_FALSE(params.empty());
+  EXPECT_EQ(params[0].name, "device");
+  EXPECT_EQ(params[0].default_value, "/dev/kobuki");
+  EXPECT_EQ(params[2].name, "cmd_timeout_s");
+  EXPECT_EQ(params[2].unit, "s");
+  EXPECT_EQ(params[2].default_value, "0.2");
+}
+
+TEST(LoadKobuki, bad_parameters_are_rejected_with_a_clear_message) {
+  EXPECT_NE(rejection("airpath_kobuki::KobukiDriver", "{cmd_timeout: 0.5}")
+              .find("unknown parameter 'cmd_timeout'"),
+            std::string::npos);
+  EXPECT_NE(rejection("airpath_kobuki::KobukiDriver", "{cmd_timeout_s: -1}")
+              .find("cmd_timeout_s must be > 0"),
+            std::string::npos);
+  EXPECT_NE(rejection("airpath_kobuki::KobukiDriver", "{device: ''}").find("device"),
+            std::string::npos);
+  EXPECT_NE(rejection("airpath_kobuki::SimKobuki", "{firmware_version: one}")
+              .find("firmware_version must look like 1.2.0"),
+            std::string::npos);
+  EXPECT_NE(rejection("airpath_kobuki::SimKobuki", "{unique_id: [1, 2]}").find("three numbers"),
+            std::string::npos);
+  EXPECT_NE(rejection("airpath_kobuki::SimKobuki", "{initial_left_ticks: 70000}")
+              .find("0..65535"),
+            std::string::npos);
+}
+
+// Both run in a host with defaults, except that the driver's device is one that surely does
+// not exist (a developer's real /dev/kobuki stays untouched): a missing robot must not stop
+// the host (the driver reports itself disconnected and retries).
+TEST(LoadKobuki, driver_and_simulator_run_in_a_host_without_a_robot) {
+  airpath::core::ProcessSpec spec;
+  spec.name = "test";
+  spec.domain_id = static_cast<dds_domainid_t>(30 + getpid() % 150);
+  spec.instances.push_back({"kobuki_driver", "airpath_kobuki::KobukiDriver",
+                            YAML::Load("{device: /nonexistent/kobuki}"), {}, {}, 1});
+  spec.instances.push_back({"sim_kobuki", "airpath_kobuki::SimKobuki", YAML::Node(), {}, {}, 2});
+  airpath::core::Host host(spec, ComponentIndex());
+  EXPECT_EQ(host.run(0.5), 0);
+}
+
+// A regular file where the simulator's pty link should go is bad input: exit code 2, nothing
+// overwritten.
+TEST(LoadKobuki, simulator_refuses_to_replace_a_file_with_its_pty_link) {
+  const auto file = std::filesystem::temp_directory_path() /
+                    ("airpath_kobuki_not_a_link_" + std::to_string(getpid()));
+  { std::ofstream(file) << "precious\n"; }
+  airpath::core::ProcessSpec spec;
+  spec.name = "test";
+  spec.domain_id = static_cast<dds_domainid_t>(30 + getpid() % 150);
+  spec.instances.push_back({"sim_kobuki", "airpath_kobuki::SimKobuki",
+                            YAML::Load("{pty_link: " + file.string() + "}"), {}, {}, 1});
+  airpath::core::Host host(spec, ComponentIndex());
+  EXPECT_EQ(host.run(0.5), 2);
+  std::ifstream in(file);
+  std::string content;
+  std::getline(in, content);
+  EXPECT_EQ(content, "precious");
+  std::filesystem::remove(file);
+}
