@@ -1,0 +1,74 @@
+// Copyright 2026 airpath developers. Apache-2.0.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <string>
+
+#include "airpath_core/host.hpp"
+
+namespace {
+
+using airpath::core::ComponentIndex;
+using airpath::core::ConfigError;
+
+constexpr const char* kTypes[] = {"airpath_vision::Camera", "airpath_vision::BlobDetector",
+                                  "airpath_vision::GestureSegmenter"};
+
+// Tests that the host finds all three types by registered name in the installed index and
+// that their defaults validate, with units on the parameters.
+TEST(LoadVision, index_lists_and_loads_every_component_with_defaults) {
+  const ComponentIndex index;
+  for (const char* type : kTypes) {
+    const auto& f = index.load(type);
+    EXPECT_EQ(f.type, type);
+    EXPECT_NO_THROW(f.validate(YAML::Node())) << type;
+    EXPECT_FALSE(f.describe().empty());
+  }
+  bool has_unit = false;
+  for (const auto& p : index.load("airpath_vision::Camera").describe()) {
+    has_unit = has_unit || (p.name == "ball_radius_px" && p.unit == "px");
+  }
+  EXPECT_TRUE(has_unit);
+}
+
+// Tests that bad parameters are ConfigErrors naming the problem (so `airpath run` exits 2).
+TEST(LoadVision, rejects_bad_parameters_with_a_clear_message) {
+  const ComponentIndex index;
+  auto message = [&](const char* type, const char* yaml) -> std::string {
+    try {
+      index.load(type).validate(YAML::Load(yaml));
+    } catch (const ConfigError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  EXPECT_NE(message("airpath_vision::Camera", "{source: webcam}").find("v4l2, video, images"),
+            std::string::npos);
+  EXPECT_NE(message("airpath_vision::Camera", "{source: video}").find("video_file"), std::string::npos);
+  EXPECT_NE(message("airpath_vision::Camera", "{figure: square}").find("unknown figure"), std::string::npos);
+  EXPECT_NE(message("airpath_vision::Camera", "{ball_bgr: [1, 2]}").find("ball_bgr"), std::string::npos);
+  EXPECT_NE(message("airpath_vision::Camera", "{fsp: 30}").find("unknown parameter 'fsp'"),
+            std::string::npos);
+  EXPECT_NE(message("airpath_vision::BlobDetector", "{hsv_lo: [0, 0]}").find("hsv_lo"), std::string::npos);
+  EXPECT_NE(message("airpath_vision::BlobDetector", "{hsv_hi: [200, 255, 255]}").find("H bound 200"),
+            std::string::npos);
+  EXPECT_NE(message("airpath_vision::BlobDetector", "{open_kernel_px: 4}").find("odd"), std::string::npos);
+  EXPECT_NE(message("airpath_vision::GestureSegmenter", "{end_timeout_s: 0}").find("end_timeout_s"),
+            std::string::npos);
+}
+
+// Tests that one host configures, activates and tears down all three with their defaults.
+TEST(LoadVision, host_runs_all_three_with_defaults) {
+  airpath::core::ProcessSpec spec;
+  spec.name = "vision";
+  spec.domain_id = static_cast<dds_domainid_t>(30 + getpid() % 150);
+  int line = 1;
+  for (const char* type : kTypes) {
+    const std::string name = std::string(type).substr(std::string(type).find("::") + 2);
+    spec.instances.push_back({name, type, YAML::Node(), {}, {}, line++});
+  }
+  airpath::core::Host host(spec, ComponentIndex());
+  EXPECT_EQ(host.run(0.5), 0);
+}
+
+}  // namespace
