@@ -247,8 +247,10 @@ DeployProcess Parser::parse_process(const Entry& entry, const Deploy& deploy) co
       process.host = scalar<std::string>(e, what);
     } else if (e.key == "threads") {
       const auto threads = scalar<uint32_t>(e, what);
-      if (threads < 1) {
-        fail(e.line, "'" + what + "' must be >= 1 (1 runs callbacks on the main thread)");
+      // More workers than this only adds contention: callbacks of a component never run in
+      // parallel anyway, and a process rarely holds more than a few dozen components.
+      if (threads < 1 || threads > 64) {
+        fail(e.line, "'" + what + "' must be between 1 and 64 (1 runs callbacks on the main thread)");
       }
       process.spec.threads = threads;
     } else {

@@ -165,7 +165,7 @@ int main(int argc, char** argv) {
     ->allow_extra_args(false);
   run_cmd->add_option("--duration", run.duration_s,
                       "Stop after this many seconds of clock time (default: until stopped)")
-    ->check(CLI::NonNegativeNumber);
+    ->check(CLI::Range(0.0, airpath::core::Host::kMaxDurationS));
 
   std::string component_type;
   auto* components_cmd = app.add_subcommand(

@@ -190,14 +190,18 @@ TEST_F(Cli, components_lists_the_example_types_with_units) {
   EXPECT_NE(r.out.find("airpath_examples::Talker"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("airpath_examples::Listener"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("expected_count"), std::string::npos) << r.out;
-  // The period_s row: name, type, default, unit, description.
+  // The period_s row of the Talker's table: name, type, default, unit, description.
   bool found = false;
+  bool in_talker = false;
   std::istringstream lines(r.out);
   for (std::string line; std::getline(lines, line);) {
+    if (!line.empty() && line[0] != ' ') {
+      in_talker = line.rfind("airpath_examples::Talker", 0) == 0;  // a type's heading line
+    }
     std::istringstream words(line);
     std::string name, type, value, unit;
     words >> name >> type >> value >> unit;
-    if (name == "period_s") {
+    if (in_talker && name == "period_s") {
       found = true;
       EXPECT_EQ(type, "double");
       EXPECT_EQ(value, "0.1");

@@ -18,7 +18,10 @@ bool accept_by_time(const dds_sample_info_t* info, void* arg) {
   if (inserted) {
     return true;
   }
-  if (info->source_timestamp - it->second >= f->min_separation_ns) {
+  // A time stamp before the last accepted one means the writer's clock restarted (a new
+  // process, a stepped wall clock): start over rather than reject everything until it catches up.
+  if (info->source_timestamp < it->second ||
+      info->source_timestamp - it->second >= f->min_separation_ns) {
     it->second = info->source_timestamp;
     return true;
   }

@@ -22,7 +22,11 @@ Executor::Executor(const Participant& participant, const Clock& clock, size_t th
 }
 
 Executor::~Executor() {
-  stop();
+  try {
+    stop();
+  } catch (const DdsError&) {
+    // Nothing is waiting any more: a failed wake-up cannot be acted on at destruction.
+  }
   std::lock_guard lock(mutex_);
   for (auto& [id, s] : sources_) {
     detach_locked(s);
@@ -130,7 +134,7 @@ void Executor::detach_locked(Source& s) {
 
 void Executor::wake() {
   // Wakes the waiter so it recomputes the next timer deadline or sees stop().
-  (void)dds_set_guardcondition(wake_.get(), true);
+  wake_.set(true);
 }
 
 void Executor::wait_idle_locked(std::unique_lock<std::mutex>& lock, Strand& strand) {
@@ -170,12 +174,25 @@ void Executor::invoke_locked(std::unique_lock<std::mutex>& lock, Strand& st, con
   try {
     callback();
   } catch (const std::exception& e) {
-    if (st.on_error_) {
-      st.on_error_(e);
-    }
+    report_error(st, e);
+  } catch (...) {
+    report_error(st, std::runtime_error("callback threw a non-standard exception"));
   }
   lock.lock();
   st.running_on_ = {};
+}
+
+void Executor::report_error(Strand& st, const std::exception& e) noexcept {
+  if (!st.on_error_) {
+    stop_.store(true);
+    return;
+  }
+  try {
+    st.on_error_(e);
+  } catch (...) {
+    // The handler itself failed: nothing on this strand can be trusted, stop everything.
+    stop_.store(true);
+  }
 }
 
 void Executor::run_source(uint64_t id) {
@@ -212,7 +229,7 @@ void Executor::worker_loop() {
         attach_locked(id, it->second);
         // Data that arrived while detached: queue it again ourselves rather than rely on the
         // waitset noticing a condition that was already triggered when attached.
-        if (dds_triggered(it->second.entity) > 0) {
+        if (check(dds_triggered(it->second.entity), "dds_triggered") > 0) {
           std::vector<uint64_t> unused;
           ready_locked(id, it->second, unused);
         }
@@ -232,18 +249,18 @@ void Executor::worker_loop() {
 
 void Executor::spin() {
   std::vector<std::thread> workers;
-  {
-    std::lock_guard lock(mutex_);
-    if (threads_ > 1 && !workers_running_) {
-      workers_running_ = true;
-      for (size_t i = 0; i < threads_; ++i) {
-        workers.emplace_back([this] { worker_loop(); });
-      }
-    }
-  }
   std::vector<dds_attach_t> triggered(64);
   std::vector<uint64_t> inline_run;
   try {
+    {
+      std::lock_guard lock(mutex_);
+      if (threads_ > 1 && !workers_running_) {
+        workers_running_ = true;
+        for (size_t i = 0; i < threads_; ++i) {
+          workers.emplace_back([this] { worker_loop(); });
+        }
+      }
+    }
     while (!stop_.load()) {
       int64_t next = std::numeric_limits<int64_t>::max();
       {

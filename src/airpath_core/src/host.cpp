@@ -4,6 +4,8 @@
 #include <pthread.h>
 #include <signal.h>
 
+#include <algorithm>
+#include <cmath>
 #include <set>
 #include <thread>
 
@@ -83,14 +85,22 @@ Host::Host(ProcessSpec spec, const ComponentIndex& index) : spec_(std::move(spec
 }
 
 void Host::stop(int exit_code) {
-  exit_code_.store(exit_code);
+  // The first reason to stop decides the exit code: a failed callback (1) stays a failure even
+  // if a SIGTERM or the duration timer comes after it.
+  int none = kNoExitCode;
+  exit_code_.compare_exchange_strong(none, exit_code);
   stop_requested_.store(true);
-  if (Executor* e = executor_.load()) {
-    e->stop();
+  std::lock_guard lock(executor_mutex_);
+  if (executor_ != nullptr) {
+    executor_->stop();
   }
 }
 
 int Host::run(double duration_s) {
+  if (!std::isfinite(duration_s) || duration_s < 0.0 || duration_s > kMaxDurationS) {
+    throw ConfigError("duration must be between 0 and " + std::to_string(kMaxDurationS) +
+                      " s (got " + std::to_string(duration_s) + ")");
+  }
   auto log = make_logger(spec_.name.empty() ? "host" : spec_.name);
   SignalThread signals(*this);
   Participant participant(spec_.domain_id);
@@ -98,8 +108,10 @@ int Host::run(double duration_s) {
   Executor exec(participant, clock, spec_.threads);
   std::vector<Running> running;
   running.reserve(spec_.instances.size());
+  std::unique_ptr<Timer> deadline;
 
   auto teardown = [&] {
+    deadline.reset();
     for (auto it = running.rbegin(); it != running.rend(); ++it) {
       try {
         exec.set_active(*it->strand, false);
@@ -114,10 +126,14 @@ int Host::run(double duration_s) {
       it->component.reset();
       it->context.reset();
     }
-    executor_.store(nullptr);
+    std::lock_guard lock(executor_mutex_);
+    executor_ = nullptr;
   };
 
-  executor_.store(&exec);
+  {
+    std::lock_guard lock(executor_mutex_);
+    executor_ = &exec;
+  }
   // A signal during start-up (participant creation) called stop() before there was an executor.
   if (stop_requested_.load()) {
     exec.stop();
@@ -152,46 +168,43 @@ int Host::run(double duration_s) {
       });
     }
     for (auto& r : running) {
-      try {
-        r.context->check_all_used();
-      } catch (const ConfigError& e) {
-        throw ConfigError(e.what(), e.line());
-      }
+      r.context->check_all_used();
     }
+    if (duration_s > 0.0) {
+      Strand& host_strand = exec.create_strand("host");
+      const auto ns = std::max<int64_t>(1, static_cast<int64_t>(std::llround(duration_s * 1e9)));
+      deadline = std::make_unique<Timer>(exec, host_strand, ns, [this] { stop(kExitOk); });
+      exec.set_active(host_strand, true);
+    }
+    // A stop requested while configuring (a signal, a component) must not enable hardware.
     for (auto& r : running) {
+      if (stop_requested_.load()) {
+        break;
+      }
       r.component->activate();
       r.active = true;
       exec.set_active(*r.strand, true);
     }
-  } catch (const ConfigError& e) {
-    log->error("{}", e.what());
+    log->info("running {} component(s) on domain {} with {} thread(s), clock x{}", running.size(),
+              participant.domain_id(), exec.threads(), clock.rate());
+  } catch (const ConfigError&) {
     teardown();
-    return kExitBadInput;
+    throw;
   } catch (const std::exception& e) {
     log->error("start-up failed: {}", e.what());
     teardown();
     return kExitFailure;
   }
 
-  Strand& host_strand = exec.create_strand("host");
-  std::unique_ptr<Timer> deadline;
-  if (duration_s > 0.0) {
-    deadline = std::make_unique<Timer>(exec, host_strand,
-                                       static_cast<int64_t>(duration_s * 1e9),
-                                       [this] { stop(kExitOk); });
-    exec.set_active(host_strand, true);
-  }
-  log->info("running {} component(s) on domain {} with {} thread(s), clock x{}", running.size(),
-            participant.domain_id(), exec.threads(), clock.rate());
   try {
     exec.spin();
   } catch (const std::exception& e) {
     log->error("executor failed: {}", e.what());
-    exit_code_.store(kExitFailure);
+    stop(kExitFailure);
   }
-  deadline.reset();
   teardown();
-  return exit_code_.load();
+  const int code = exit_code_.load();
+  return code == kNoExitCode ? kExitOk : code;
 }
 
 }  // namespace airpath::core

@@ -211,3 +211,37 @@ TEST(Endpoint, every_profile_creates_matching_endpoints) {
               1u) << name;
   }
 }
+
+// read() leaves samples in the reader and must see all of them, however many there are.
+TEST(Endpoint, read_sees_every_sample_of_a_deep_history_and_leaves_them) {
+  const Participant participant(test_domain());
+  const Clock clock;
+  const std::string topic = unique_topic("deep");
+  QosSpec q = airpath::core::qos_profile("events");  // keep last 100
+  Reader<Chatter> reader(participant, topic, q);
+  Writer<Chatter> writer(participant, topic, q, &clock);
+  for (uint64_t i = 1; i <= 40; ++i) writer.write(chatter(i));
+  uint64_t sum = 0;
+  EXPECT_EQ(reader.read([&](const Chatter& m, const dds_sample_info_t&) { sum += m.seq; }), 40u);
+  EXPECT_EQ(sum, 40u * 41u / 2u);  // 1 + 2 + ... + 40, each once
+  EXPECT_EQ(reader.take([](const Chatter&, const dds_sample_info_t&) {}), 40u);
+}
+
+// A writer whose clock restarted (source time stepped back) is not filtered out forever.
+TEST(Endpoint, time_based_filter_restarts_when_source_time_steps_back) {
+  const Participant participant(test_domain());
+  const Clock clock;
+  const std::string topic = unique_topic("tbf_back");
+  QosSpec rq = airpath::core::qos_profile("events");
+  rq.time_based_filter_s = 0.1;
+  Reader<Chatter> reader(participant, topic, rq);
+  Writer<Chatter> writer(participant, topic, airpath::core::qos_profile("events"), &clock);
+  const int64_t t = 10'000'000'000;
+  writer.write(chatter(1), t);
+  writer.write(chatter(2), t + 50'000'000);       // within 100 ms: dropped
+  writer.write(chatter(3), t - 1'000'000'000);    // clock went back 1 s: accepted, new origin
+  writer.write(chatter(4), t - 1'000'000'000 + 200'000'000);  // 200 ms later: accepted
+  std::vector<uint64_t> got;
+  reader.take([&](const Chatter& m, const dds_sample_info_t&) { got.push_back(m.seq); });
+  EXPECT_EQ(got, (std::vector<uint64_t>{1, 3, 4}));
+}

@@ -86,7 +86,14 @@ TEST(LoadKobuki, simulator_refuses_to_replace_a_file_with_its_pty_link) {
   spec.instances.push_back({"sim_kobuki", "airpath_kobuki::SimKobuki",
                             YAML::Load("{pty_link: " + file.string() + "}"), {}, {}, 1});
   airpath::core::Host host(spec, ComponentIndex());
-  EXPECT_EQ(host.run(0.5), 2);
+  // A configuration error found while configuring: the host tears down and throws it for the
+  // CLI to print as file:line (exit 2).
+  try {
+    (void)host.run(0.5);
+    ADD_FAILURE() << "the simulator replaced a file with its pty link";
+  } catch (const airpath::core::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("not a symlink"), std::string::npos) << e.what();
+  }
   std::ifstream in(file);
   std::string content;
   std::getline(in, content);

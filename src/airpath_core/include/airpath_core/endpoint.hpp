@@ -10,6 +10,7 @@
 #include <mutex>
 #include <string>
 #include <unordered_map>
+#include <vector>
 
 #include "airpath_core/clock.hpp"
 #include "airpath_core/entity.hpp"
@@ -113,35 +114,86 @@ class Reader : public ReaderBase {
   template <bool kTake, class F>
   size_t consume(F&& f) {
     constexpr size_t kBatch = 16;
-    std::array<void*, kBatch> buf{};
+    std::array<void*, kBatch> buf;
     // Not zeroed: Cyclone fills one entry per returned sample (zeroing cost ~130 instructions
     // per take, measured with callgrind in tools/bench_hop).
     std::array<dds_sample_info_t, kBatch> info;
     size_t valid = 0;
     for (;;) {
-      buf[0] = nullptr;  // null first pointer: Cyclone lends its own memory
-      const dds_return_t n = kTake
-        ? check(dds_take(get(), buf.data(), info.data(), kBatch, kBatch), "dds_take")
-        : check(dds_read(get(), buf.data(), info.data(), kBatch, kBatch), "dds_read");
-      if (n == 0) {
+      const size_t n = fetch<kTake>(buf.data(), info.data(), kBatch, f, valid);
+      if (n < kBatch) {
         return valid;
       }
-      struct Loan {
-        dds_entity_t rd;
-        void** buf;
-        dds_return_t n;
-        ~Loan() { (void)dds_return_loan(rd, buf, n); }
-      } loan{get(), buf.data(), n};
+      if (!kTake) {
+        // A read cannot continue where it stopped (it would see the same samples again):
+        // read everything again with room for all of it.
+        return read_all(f, kBatch * 4);
+      }
+    }
+  }
+
+  /// read() of more samples than one batch: into our own zeroed samples rather than a loan
+  /// (growing a reader's loan between reads corrupted memory on 0.10.2 in our tests).
+  template <class F>
+  size_t read_all(F& f, size_t capacity) {
+    std::vector<T> samples(capacity);
+    std::vector<void*> buf(capacity);
+    for (size_t i = 0; i < capacity; ++i) {
+      buf[i] = &samples[i];
+    }
+    std::vector<dds_sample_info_t> info(capacity);
+    const auto n = static_cast<size_t>(check(
+      dds_read(get(), buf.data(), info.data(), capacity, static_cast<uint32_t>(capacity)),
+      "dds_read"));
+    struct Contents {
+      std::vector<void*>& buf;
+      size_t n;
+      ~Contents() {
+        for (size_t i = 0; i < n; ++i) {
+          dds_sample_free(buf[i], msg::TypeSupport<T>::descriptor(), DDS_FREE_CONTENTS);
+        }
+      }
+    } contents{buf, n};
+    if (n == capacity) {
+      return read_all(f, capacity * 4);
+    }
+    size_t valid = 0;
+    for (size_t i = 0; i < n; ++i) {
+      if (info[i].valid_data) {
+        ++valid;
+        f(samples[i], info[i]);
+      }
+    }
+    return valid;
+  }
+
+  /// One dds_take/dds_read of up to 'cap' loaned samples; calls 'f' for the valid ones and
+  /// returns the number of samples. A read that fills all of 'cap' delivers nothing (there may
+  /// be more: the caller reads again with more room).
+  template <bool kTake, class F>
+  size_t fetch(void** buf, dds_sample_info_t* info, size_t cap, F& f, size_t& valid) {
+    buf[0] = nullptr;  // null first pointer: Cyclone lends its own memory
+    const auto max = static_cast<uint32_t>(cap);
+    const dds_return_t n = kTake ? check(dds_take(get(), buf, info, cap, max), "dds_take")
+                                 : check(dds_read(get(), buf, info, cap, max), "dds_read");
+    if (n == 0) {
+      return 0;
+    }
+    struct Loan {
+      dds_entity_t rd;
+      void** buf;
+      dds_return_t n;
+      ~Loan() { (void)dds_return_loan(rd, buf, n); }
+    } loan{get(), buf, n};
+    if (kTake || static_cast<size_t>(n) < cap) {
       for (dds_return_t i = 0; i < n; ++i) {
         if (info[i].valid_data) {
           ++valid;
           f(*static_cast<const T*>(buf[i]), info[i]);
         }
       }
-      if (!kTake || n < static_cast<dds_return_t>(kBatch)) {
-        return valid;
-      }
     }
+    return static_cast<size_t>(n);
   }
 
   Callback callback_;

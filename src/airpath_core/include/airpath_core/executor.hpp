@@ -91,6 +91,8 @@ class Executor {
   void set_error_handler(Strand& strand, std::function<void(const std::exception&)> handler);
   /// Activates or deactivates 'strand'; deactivation waits until its running callback ends
   /// (unless called from that callback). Timers restart their phase on activation.
+  /// Call it from outside callbacks or from the strand's own callbacks only: two strands
+  /// deactivating each other from their callbacks would wait for each other.
   void set_active(Strand& strand, bool active);
 
   /// Calls 'on_ready' on 'strand' whenever the condition or entity 'entity' is triggered.
@@ -129,6 +131,9 @@ class Executor {
   void attach_locked(uint64_t id, Source& s);
   void detach_locked(Source& s);
   void wake();
+  /// Hands a callback's exception to its strand's handler; stops the executor if there is none
+  /// or the handler throws.
+  void report_error(Strand& st, const std::exception& e) noexcept;
   void ready_locked(uint64_t id, Source& s, std::vector<uint64_t>& inline_run);
   void run_source(uint64_t id);
   /// Runs the callback of 's' on 'st' with the lock released; returns with it held.

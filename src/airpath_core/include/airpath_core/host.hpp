@@ -6,6 +6,7 @@
 
 #include <atomic>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -35,8 +36,14 @@ class Host {
   /// Throws ConfigError (carrying the instance's line) on the first problem.
   Host(ProcessSpec spec, const ComponentIndex& index);
 
+  /// Longest --duration accepted, s (about 31 years; keeps the ns count far from overflow).
+  static constexpr double kMaxDurationS = 1e9;
+
   /// Runs until stopped; 'duration_s' > 0 stops after that much clock time. Handles SIGINT and
-  /// SIGTERM itself. Returns the process exit code (ExitCode or one a component requested).
+  /// SIGTERM itself. Returns the process exit code: the first one asked for (ExitCode, or one a
+  /// component requested), 0 if none was. Throws ConfigError for a bad 'duration_s' or bad
+  /// configuration found while configuring (an unused remap or qos entry, a component's own
+  /// ConfigError), after tearing down whatever had started.
   int run(double duration_s = 0.0);
 
   /// Stops a running host from any thread with 'exit_code'.
@@ -45,8 +52,10 @@ class Host {
  private:
   ProcessSpec spec_;
   std::vector<const ComponentFactory*> factories_;
-  std::atomic<Executor*> executor_{nullptr};
-  std::atomic<int> exit_code_{kExitOk};
+  static constexpr int kNoExitCode = -1;
+  std::mutex executor_mutex_;  ///< stop() from the signal thread vs. the executor's lifetime
+  Executor* executor_ = nullptr;
+  std::atomic<int> exit_code_{kNoExitCode};
   std::atomic<bool> stop_requested_{false};  ///< a stop() before the executor existed counts
 };
 

@@ -1,0 +1,146 @@
+// Copyright 2026 airpath developers. Apache-2.0.
+#ifndef AIRPATH_MOCAP__CLIENT_CORE_HPP_
+#define AIRPATH_MOCAP__CLIENT_CORE_HPP_
+
+#include <array>
+#include <cstdint>
+#include <deque>
+#include <map>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "airpath_mocap/frames_core.hpp"
+#include "airpath_mocap/natnet_core.hpp"
+
+namespace airpath::mocap {
+
+/// Settings of a NatNet client session.
+struct ClientSessionConfig {
+  /// Parse frames with this version instead of the server's (0.0: learn it from server info).
+  natnet::Version forced_version;
+  /// Unicast: frames come to the command socket and the server needs keep-alives.
+  bool unicast = false;
+  bool request_model_definitions = true;
+  double connect_retry_s = 1.0;     ///< connect again after this long without server info
+  double keepalive_period_s = 1.0;  ///< unicast keep-alive period (SDK samples: <= 2 s)
+  double echo_period_s = 1.0;       ///< clock probe period for NatNet >= 3.0 (0: off)
+  double server_timeout_s = 3.0;    ///< silence after which the session connects again
+  AxisMap axes;                     ///< motive -> map
+};
+
+/// One rigid body of one frame, converted to the Z-up map frame.
+struct RigidBodyPose {
+  int32_t id = 0;
+  std::string name;
+  Vec3 position_m{};
+  Quat orientation_xyzw{0, 0, 0, 1};
+  double mean_error_m = 0.0;
+  uint64_t frame_number = 0;
+  int64_t arrival_ns = 0;   ///< datagram arrival, client clock
+  int64_t exposure_ns = 0;  ///< estimated mid-exposure, client clock
+};
+
+/// What the session has seen; every rejected datagram is counted by kind.
+struct ClientCounters {
+  uint64_t datagrams = 0;
+  uint64_t frames = 0;                     ///< frames decoded and in order
+  uint64_t frames_missing = 0;             ///< frame numbers skipped (sum of gaps)
+  uint64_t gap_events = 0;                 ///< times a gap was seen
+  uint64_t out_of_order = 0;               ///< older or repeated frame numbers (not published)
+  uint64_t frame_number_resets = 0;        ///< big backward jump: server restarted or looped
+  uint64_t frames_before_server_info = 0;  ///< dropped: no version to parse them with
+  uint64_t bodies_published = 0;
+  uint64_t bodies_untracked = 0;  ///< tracking-valid false: not published
+  uint64_t connect_attempts = 0;
+  uint64_t reconnects = 0;  ///< server went silent while streaming
+  uint64_t server_infos = 0;
+  uint64_t model_definitions = 0;
+  uint64_t unknown_messages = 0;
+  int64_t first_frame_number = -1;  ///< of the frames counted (-1: none yet)
+  int64_t last_frame_number = -1;
+  std::array<uint64_t, natnet::kDecodeErrorKinds> decode_errors{};
+
+  uint64_t decode_errors_total() const;
+};
+
+/// The NatNet client protocol without sockets: connect handshake with retries, server info
+/// (NatNet version), model definitions (rigid body names), frame decoding, frame-number gaps,
+/// keep-alive and clock probing, latency from the camera time stamps, and the conversion of
+/// tracked rigid bodies to the map frame.
+///
+/// The owner sends what on_timer() and handle() ask for to the server's command port, feeds
+/// every received datagram to handle(), and calls on_timer() periodically.
+class ClientSession {
+ public:
+  enum class State { kConnecting, kStreaming };
+
+  explicit ClientSession(ClientSessionConfig config);
+
+  /// Appends the messages due at 'now_ns' (connect, keep-alive, echo, model definition
+  /// request), each one datagram for the server's command port.
+  void on_timer(int64_t now_ns, std::vector<std::vector<uint8_t>>& to_server);
+
+  /// Handles one datagram that arrived at 'arrival_ns'; appends the frame's tracked rigid
+  /// bodies to 'bodies' and any requests it triggers to 'to_server'. Returns the decode error
+  /// (kind kNone when the datagram was fine).
+  natnet::DecodeError handle(std::span<const uint8_t> datagram, int64_t arrival_ns,
+                             std::vector<RigidBodyPose>& bodies,
+                             std::vector<std::vector<uint8_t>>& to_server);
+
+  /// The NAT_DISCONNECT datagram (sent when the client stops).
+  static std::vector<uint8_t> disconnect_message();
+
+  State state() const { return state_; }
+  /// The version frames are parsed with (0.0 before server info unless forced).
+  natnet::Version version() const;
+  const std::optional<natnet::ServerInfo>& server() const { return server_; }
+  const ClientCounters& counters() const { return counters_; }
+  /// The server's camera rate from the FrameRate request, 0 until answered.
+  double frame_rate_hz() const { return frame_rate_hz_; }
+  /// Half the smallest recent echo round trip, s (nullopt before the first echo).
+  std::optional<double> network_delay_s() const;
+  /// Last system latency (transmit - mid-exposure), s; 0 before 3.0.
+  double system_latency_s() const { return system_latency_s_; }
+  /// Name from the model definitions, or "rigid_body_<id>".
+  std::string name_of(int32_t id) const;
+  bool has_model_definitions() const { return has_model_definitions_; }
+  /// The last rejected datagram's error.
+  const natnet::DecodeError& last_error() const { return last_error_; }
+  /// The last NAT_MESSAGESTRING text.
+  const std::string& last_message() const { return last_message_; }
+
+ private:
+  void handle_frame(std::span<const uint8_t> datagram, int64_t arrival_ns,
+                    std::vector<RigidBodyPose>& bodies,
+                    std::vector<std::vector<uint8_t>>& to_server);
+  void request_model_definitions(int64_t now_ns, std::vector<std::vector<uint8_t>>& to_server);
+  natnet::DecodeError reject(natnet::DecodeError e);
+
+  ClientSessionConfig config_;
+  State state_ = State::kConnecting;
+  std::optional<natnet::ServerInfo> server_;
+  ClientCounters counters_;
+  natnet::FrameOfData frame_;  // reused between frames
+  natnet::Message message_;
+  std::map<int32_t, std::string> names_;
+  bool has_model_definitions_ = false;
+  bool frame_rate_pending_ = false;
+  double frame_rate_hz_ = 0.0;
+  bool have_last_frame_ = false;
+  int32_t last_frame_number_ = 0;
+  int64_t last_rx_ns_ = 0;
+  int64_t next_connect_ns_ = 0;
+  int64_t next_keepalive_ns_ = 0;
+  int64_t next_echo_ns_ = 0;
+  int64_t next_model_request_ns_ = 0;
+  std::deque<int64_t> echo_rtts_ns_;
+  double system_latency_s_ = 0.0;
+  natnet::DecodeError last_error_;
+  std::string last_message_;
+};
+
+}  // namespace airpath::mocap
+
+#endif  // AIRPATH_MOCAP__CLIENT_CORE_HPP_

@@ -1,0 +1,270 @@
+// Copyright 2026 airpath developers. Apache-2.0.
+#include "airpath_mocap/natnet_client.hpp"
+
+#include <cmath>
+#include <system_error>
+
+#include "diagnostics.hpp"
+
+namespace airpath::mocap {
+namespace {
+
+// Protocol deadlines (connect retry, keep-alive, echo) are checked at this period.
+constexpr double kHousekeeping_s = 0.1;
+
+}  // namespace
+
+void NatnetClient::Config::validate() const {
+  (void)internal::ipv4_param(server_address, "server_address");
+  const uint32_t local = internal::ipv4_param(local_address, "local_address");
+  AIRPATH_CONFIG_CHECK(!is_multicast(local), "local_address must be a unicast interface address");
+  AIRPATH_CONFIG_CHECK(transport == "multicast" || transport == "unicast",
+                       "transport must be 'multicast' or 'unicast', got '" + transport + "'");
+  const uint32_t group = internal::ipv4_param(multicast_group, "multicast_group");
+  AIRPATH_CONFIG_CHECK(
+      is_multicast(group),
+      "multicast_group '" + multicast_group +
+          "' is not a multicast address (224.0.0.0-239.255.255.255; Motive's default "
+          "is 239.255.42.99)");
+  AIRPATH_CONFIG_CHECK(command_port >= 1 && command_port <= 65535, "command_port must be 1-65535");
+  AIRPATH_CONFIG_CHECK(data_port >= 1 && data_port <= 65535, "data_port must be 1-65535");
+  if (!natnet_version.empty()) {
+    const auto v = natnet::Version::parse(natnet_version);
+    AIRPATH_CONFIG_CHECK(v && natnet::frame_version_supported(*v),
+                         "natnet_version '" + natnet_version +
+                             "' is not a supported version (2.0-4.x, e.g. \"3.1\")");
+  }
+  try {
+    (void)AxisMap::parse(axes);
+  } catch (const std::invalid_argument& e) {
+    throw core::ConfigError(e.what());
+  }
+  AIRPATH_CONFIG_CHECK(connect_retry_s > 0 && keepalive_period_s > 0 && server_timeout_s > 0 &&
+                           diagnostics_period_s > 0 && echo_period_s >= 0,
+                       "periods must be > 0 s (echo_period_s >= 0)");
+  AIRPATH_CONFIG_CHECK(receive_buffer_bytes > 0, "receive_buffer_bytes must be > 0");
+  AIRPATH_CONFIG_CHECK(offered_deadline_s >= 0, "offered_deadline_s must be >= 0 s");
+}
+
+NatnetClient::NatnetClient() = default;
+NatnetClient::~NatnetClient() = default;
+
+void NatnetClient::configure(core::Context& ctx) {
+  ctx_ = &ctx;
+  config_ = ctx.params<Config>();
+  const bool unicast = config_.transport == "unicast";
+  server_ = {internal::ipv4_param(config_.server_address, "server_address"),
+             static_cast<uint16_t>(config_.command_port)};
+  const uint32_t local = internal::ipv4_param(config_.local_address, "local_address");
+
+  ClientSessionConfig sc;
+  if (!config_.natnet_version.empty()) {
+    sc.forced_version = *natnet::Version::parse(config_.natnet_version);
+  }
+  sc.unicast = unicast;
+  sc.request_model_definitions = config_.request_model_definitions;
+  sc.connect_retry_s = config_.connect_retry_s;
+  sc.keepalive_period_s = config_.keepalive_period_s;
+  sc.echo_period_s = config_.echo_period_s;
+  sc.server_timeout_s = config_.server_timeout_s;
+  sc.axes = AxisMap::parse(config_.axes);
+  session_.emplace(sc);
+
+  std::vector<int> fds;
+  try {
+    command_socket_ = UdpSocket::bind({local, 0});
+    command_socket_.set_receive_buffer(config_.receive_buffer_bytes);
+    fds.push_back(command_socket_.fd());
+    if (!unicast) {
+      const uint32_t group = internal::ipv4_param(config_.multicast_group, "multicast_group");
+      // Bound to the group, so only its datagrams arrive; joined on the named interface.
+      data_socket_ = UdpSocket::bind({group, static_cast<uint16_t>(config_.data_port)}, true);
+      data_socket_.join_multicast(group, local);
+      const int granted = data_socket_.set_receive_buffer(config_.receive_buffer_bytes);
+      if (granted < config_.receive_buffer_bytes) {
+        ctx.log().info("receive buffer: asked {} B, got {} B (net.core.rmem_max)",
+                       config_.receive_buffer_bytes, granted);
+      }
+      fds.push_back(data_socket_.fd());
+    }
+  } catch (const std::system_error& e) {
+    throw core::DeviceError(std::string("NatNet client sockets on ") + config_.local_address +
+                            ": " + e.what() + " (check local_address is an address of this host)");
+  }
+
+  // Offer a deadline so that readers may request one (a requested deadline needs an offered
+  // one at least as short, or the endpoints do not match): 0.1 s unless the deploy sets one.
+  core::QosSpec qos = ctx.qos("mocap/rigid_body", "sensor");
+  if (qos.deadline_s == 0.0) {
+    qos.deadline_s = config_.offered_deadline_s;
+  }
+  writer_ = std::make_unique<core::Writer<msg::MocapRigidBody>>(
+      ctx.participant(), ctx.topic("mocap/rigid_body"), qos, &ctx.clock());
+  diagnostics_ = std::make_unique<internal::DiagnosticsPublisher>(ctx);
+  guard_ = std::make_unique<core::GuardCondition>(ctx.participant());
+  guard_registration_ =
+      ctx.executor().add_condition(ctx.strand(), guard_->get(), [this] { on_datagrams(); });
+  core::GuardCondition* guard = guard_.get();
+  const core::Clock* clock = &ctx.clock();
+  receiver_ = std::make_unique<DatagramReceiver>(
+      fds, [clock] { return clock->now_ns(); }, [guard] { guard->set(true); });
+  timer_ = ctx.create_timer(kHousekeeping_s, [this] { on_timer(); });
+  diagnostics_timer_ =
+      ctx.create_timer(config_.diagnostics_period_s, [this] { publish_diagnostics(); });
+  ctx.log().info("NatNet client for {} ({}, local {}, axes {})", server_.to_string(),
+                 config_.transport, config_.local_address, sc.axes.to_string());
+}
+
+void NatnetClient::activate() {
+  receiver_->start();
+  last_report_ns_ = ctx_->clock().now_ns();
+  on_timer();  // connect now rather than one period later
+}
+
+void NatnetClient::deactivate() {
+  if (config_.transport == "unicast" && session_->state() == ClientSession::State::kStreaming) {
+    send({ClientSession::disconnect_message()});
+  }
+  receiver_->stop();
+}
+
+void NatnetClient::cleanup() {
+  diagnostics_timer_.reset();
+  timer_.reset();
+  receiver_.reset();
+  guard_registration_.reset();
+  guard_.reset();
+  diagnostics_.reset();
+  writer_.reset();
+  data_socket_ = UdpSocket();
+  command_socket_ = UdpSocket();
+}
+
+void NatnetClient::send(const std::vector<std::vector<uint8_t>>& datagrams) {
+  for (const auto& d : datagrams) {
+    if (!command_socket_.send_to(d, server_)) {
+      ++send_failures_;
+    }
+  }
+}
+
+void NatnetClient::on_timer() {
+  outgoing_.clear();
+  session_->on_timer(ctx_->clock().now_ns(), outgoing_);
+  send(outgoing_);
+}
+
+void NatnetClient::on_datagrams() {
+  guard_->take();
+  receiver_->drain(batch_);
+  outgoing_.clear();
+  for (const Datagram& d : batch_) {
+    if (d.from.address != server_.address) {
+      ++foreign_datagrams_;  // another Motive, or anything else on the group
+      continue;
+    }
+    bodies_.clear();
+    const natnet::DecodeError e = session_->handle(d.bytes, d.arrival_ns, bodies_, outgoing_);
+    if (e && (logged_errors_++ < 5 || logged_errors_ % 1000 == 0)) {
+      ctx_->log().warn("rejected a datagram from {}: {} ({} rejected so far)", d.from.to_string(),
+                       e.message(), session_->counters().decode_errors_total());
+    }
+    for (const RigidBodyPose& p : bodies_) {
+      msg::MocapRigidBody m{};
+      m.header.stamp_ns = p.exposure_ns;
+      m.header.frame_id = const_cast<char*>("map");
+      m.id = p.id;
+      m.name = const_cast<char*>(p.name.c_str());
+      for (size_t i = 0; i < 3; ++i) {
+        m.position_m[i] = p.position_m[i];
+      }
+      for (size_t i = 0; i < 4; ++i) {
+        m.orientation_xyzw[i] = p.orientation_xyzw[i];
+      }
+      m.mean_error_m = p.mean_error_m;
+      m.tracking_valid = true;
+      m.frame_number = p.frame_number;
+      const int64_t now = ctx_->clock().now_ns();
+      m.latency_s = 1e-9 * static_cast<double>(now - p.exposure_ns);
+      writer_->write(m, now);
+    }
+  }
+  send(outgoing_);
+  const ClientSession::State state = session_->state();
+  if (state != last_state_) {
+    last_state_ = state;
+    if (state == ClientSession::State::kStreaming && session_->server()) {
+      const auto& s = session_->server()->sender;
+      ctx_->log().info("connected to {} {}.{}.{}.{}, NatNet {}", s.name, s.app_version[0],
+                       s.app_version[1], s.app_version[2], s.app_version[3],
+                       session_->version().to_string());
+      if (session_->server()->has_connection_info &&
+          session_->server()->is_multicast != (config_.transport == "multicast")) {
+        ctx_->log().warn(
+            "the server streams {} but this client is set to {}: set transport to match "
+            "Motive's streaming pane",
+            session_->server()->is_multicast ? "multicast" : "unicast", config_.transport);
+      }
+    }
+  }
+}
+
+void NatnetClient::publish_diagnostics() {
+  const ClientCounters& c = session_->counters();
+  const int64_t now = ctx_->clock().now_ns();
+  const double dt = 1e-9 * static_cast<double>(now - last_report_ns_);
+  const double rate = dt > 0 ? static_cast<double>(c.frames - frames_at_last_report_) / dt : 0.0;
+  frames_at_last_report_ = c.frames;
+  last_report_ns_ = now;
+
+  internal::DiagnosticValues v;
+  const bool streaming = session_->state() == ClientSession::State::kStreaming;
+  v.add("state", streaming ? "streaming" : "connecting")
+      .add("server", server_.to_string())
+      .add("transport", config_.transport)
+      .add("natnet_version", session_->version().to_string())
+      .add("frame_rate_hz", rate)
+      .add("server_frame_rate_hz", session_->frame_rate_hz())
+      .add("frames", c.frames)
+      .add("frames_missing", c.frames_missing)
+      .add("gap_events", c.gap_events)
+      .add("out_of_order", c.out_of_order)
+      .add("frame_number_resets", c.frame_number_resets)
+      .add("bodies_published", c.bodies_published)
+      .add("bodies_untracked", c.bodies_untracked)
+      .add("decode_errors", c.decode_errors_total())
+      .add("system_latency_ms", 1e3 * session_->system_latency_s())
+      .add("network_delay_ms", 1e3 * session_->network_delay_s().value_or(0.0))
+      .add("connect_attempts", c.connect_attempts)
+      .add("reconnects", c.reconnects)
+      .add("queue_overflows", receiver_->overflows())
+      .add("receive_errors", receiver_->receive_errors())
+      .add("foreign_datagrams", foreign_datagrams_)
+      .add("send_failures", send_failures_);
+  for (size_t k = 1; k < c.decode_errors.size(); ++k) {
+    if (c.decode_errors[k] > 0) {
+      v.add(std::string("decode_errors.") +
+                natnet::to_string(static_cast<natnet::DecodeErrorKind>(k)),
+            c.decode_errors[k]);
+    }
+  }
+  msg::DiagnosticLevel level = airpath_msg_DIAG_OK;
+  std::string text = "streaming";
+  if (!streaming) {
+    level = airpath_msg_DIAG_ERROR;
+    text = "no answer from Motive at " + server_.to_string();
+  } else if (rate <= 0.0) {
+    level = airpath_msg_DIAG_STALE;
+    text = "connected, but no frames";
+  } else if (c.frames_missing + c.decode_errors_total() + receiver_->overflows() !=
+             problems_at_last_report_) {
+    level = airpath_msg_DIAG_WARN;
+    text = "streaming with drops";
+  }
+  problems_at_last_report_ = c.frames_missing + c.decode_errors_total() + receiver_->overflows();
+  diagnostics_->publish(level, text, v);
+}
+
+}  // namespace airpath::mocap
+
+AIRPATH_REGISTER_COMPONENT(airpath::mocap::NatnetClient, "airpath_mocap::NatnetClient")

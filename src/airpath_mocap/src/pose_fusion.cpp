@@ -1,0 +1,184 @@
+// Copyright 2026 airpath developers. Apache-2.0.
+#include "airpath_mocap/pose_fusion.hpp"
+
+#include <cmath>
+
+#include "diagnostics.hpp"
+#include "pose_common.hpp"
+
+namespace airpath::mocap {
+
+void PoseFusion::Config::validate() const {
+  AIRPATH_CONFIG_CHECK(std::isfinite(body_to_base_x_m) && std::isfinite(body_to_base_y_m) &&
+                           std::isfinite(body_to_base_yaw_rad),
+                       "body_to_base_* must be finite");
+  AIRPATH_CONFIG_CHECK(
+      heading_gate_rad > 0 && heading_gate_rad < 3.0,
+      "heading_gate_rad must be in (0, 3) rad: a 180 deg flip has to fall outside it");
+  AIRPATH_CONFIG_CHECK(position_gate_m > 0, "position_gate_m must be > 0");
+  AIRPATH_CONFIG_CHECK(mocap_sigma_m > 0 && mocap_sigma_rad > 0, "mocap sigmas must be > 0");
+  AIRPATH_CONFIG_CHECK(odom_sigma_m_per_m >= 0 && odom_sigma_rad_per_rad >= 0 &&
+                           process_sigma_m_per_sqrt_s >= 0 && process_sigma_rad_per_sqrt_s >= 0,
+                       "odometry and process sigmas must be >= 0");
+  AIRPATH_CONFIG_CHECK(mocap_fresh_s > 0 && max_dead_reckoning_s >= mocap_fresh_s,
+                       "need 0 < mocap_fresh_s <= max_dead_reckoning_s");
+  AIRPATH_CONFIG_CHECK(init_samples >= 1, "init_samples must be >= 1");
+  AIRPATH_CONFIG_CHECK(reinit_after_s > 0, "reinit_after_s must be > 0");
+  // A requested deadline shorter than the writer's offered one (the client offers 0.1 s)
+  // makes DDS refuse the match: no mocap at all. Hence 0 (off) or at least 0.1 s.
+  AIRPATH_CONFIG_CHECK(mocap_deadline_s == 0 || mocap_deadline_s >= 0.1,
+                       "mocap_deadline_s must be 0 (off) or >= 0.1 s, the NatNet client's offered "
+                       "deadline, or the mocap reader would not match the client's writer");
+  AIRPATH_CONFIG_CHECK(diagnostics_period_s > 0, "diagnostics_period_s must be > 0");
+}
+
+PoseFusion::PoseFusion() = default;
+PoseFusion::~PoseFusion() = default;
+
+void PoseFusion::configure(core::Context& ctx) {
+  ctx_ = &ctx;
+  config_ = ctx.params<Config>();
+  PoseFilterConfig f;
+  f.body_to_base = {config_.body_to_base_x_m, config_.body_to_base_y_m,
+                    config_.body_to_base_yaw_rad};
+  f.heading_gate_rad = config_.heading_gate_rad;
+  f.position_gate_m = config_.position_gate_m;
+  f.mocap_sigma_m = config_.mocap_sigma_m;
+  f.mocap_sigma_rad = config_.mocap_sigma_rad;
+  f.odom_sigma_m_per_m = config_.odom_sigma_m_per_m;
+  f.odom_sigma_rad_per_rad = config_.odom_sigma_rad_per_rad;
+  f.process_sigma_m_per_sqrt_s = config_.process_sigma_m_per_sqrt_s;
+  f.process_sigma_rad_per_sqrt_s = config_.process_sigma_rad_per_sqrt_s;
+  f.mocap_fresh_s = config_.mocap_fresh_s;
+  f.max_dead_reckoning_s = config_.max_dead_reckoning_s;
+  f.init_samples = config_.init_samples;
+  f.reinit_after_s = config_.reinit_after_s;
+  filter_.emplace(f);
+
+  core::QosSpec mocap_qos = ctx.qos("mocap/rigid_body", "sensor");
+  if (mocap_qos.deadline_s == 0.0) {
+    mocap_qos.deadline_s = config_.mocap_deadline_s;
+  }
+  mocap_reader_ = std::make_unique<core::Reader<msg::MocapRigidBody>>(
+      ctx.participant(), ctx.topic("mocap/rigid_body"), mocap_qos, ctx.executor(), ctx.strand(),
+      [this](const msg::MocapRigidBody& m, const dds_sample_info_t& info) {
+        if (m.id == config_.rigid_body_id) {
+          own_instance_ = info.instance_handle;
+        }
+        on_mocap(m);
+      });
+  mocap_reader_->on_deadline_missed(
+      ctx.executor(), ctx.strand(), [this](const dds_requested_deadline_missed_status_t& s) {
+        // The deadline is per instance: only the robot's rigid body matters here.
+        if (s.last_instance_handle != own_instance_) {
+          return;
+        }
+        if (deadline_misses_++ == 0 || deadline_misses_ % 100 == 0) {
+          ctx_->log().warn(
+              "no mocap of rigid body {} for {} s ({} times so far): bridging with odometry",
+              config_.rigid_body_id, config_.mocap_deadline_s, deadline_misses_);
+        }
+      });
+  odometry_reader_ = ctx.create_reader<msg::Odometry>(
+      "robot/odometry", "sensor",
+      [this](const msg::Odometry& o, const dds_sample_info_t&) { on_odometry(o); });
+  writer_ = internal::create_pose_writer(ctx, internal::kFusedPoseStrength);
+  diagnostics_ = std::make_unique<internal::DiagnosticsPublisher>(ctx);
+  diagnostics_timer_ =
+      ctx.create_timer(config_.diagnostics_period_s, [this] { publish_diagnostics(); });
+}
+
+void PoseFusion::cleanup() {
+  diagnostics_timer_.reset();
+  mocap_reader_.reset();
+  odometry_reader_.reset();
+  writer_.reset();
+  diagnostics_.reset();
+}
+
+void PoseFusion::on_mocap(const msg::MocapRigidBody& m) {
+  if (m.id != config_.rigid_body_id || !m.tracking_valid) {
+    return;
+  }
+  PoseEstimate e;
+  const MocapVerdict verdict =
+      filter_->add_mocap(m.header.stamp_ns, Vec3{m.position_m[0], m.position_m[1], m.position_m[2]},
+                         Quat{m.orientation_xyzw[0], m.orientation_xyzw[1], m.orientation_xyzw[2],
+                              m.orientation_xyzw[3]},
+                         e);
+  if (verdict == MocapVerdict::kAccepted) {
+    publish(e);
+  } else if (verdict == MocapVerdict::kRejectedHeading) {
+    const uint64_t n = filter_->counters().rejected_heading;
+    if (n <= 3 || n % 100 == 0) {
+      ctx_->log().info(
+          "rejected a mocap heading that disagrees with the gyro (frame {}, {} so far)",
+          m.frame_number, n);
+    }
+  }
+}
+
+void PoseFusion::on_odometry(const msg::Odometry& o) {
+  if (o.robot_id != config_.robot_id) {
+    return;
+  }
+  ++odometry_samples_;
+  if (const auto e = filter_->add_odometry(internal::odometry_sample(o))) {
+    publish(*e);
+  } else if (publishing_ && filter_->initialised() &&
+             1e-9 * static_cast<double>(o.header.stamp_ns - filter_->last_mocap_ns()) >
+                 config_.max_dead_reckoning_s) {
+    publishing_ = false;
+    ctx_->log().warn(
+        "no mocap for {} s: stopped publishing robot/pose; the odometry-only pose "
+        "takes over when this writer's liveliness lapses",
+        config_.max_dead_reckoning_s);
+  }
+}
+
+void PoseFusion::publish(const PoseEstimate& e) {
+  writer_->write(internal::to_pose2d(e, config_.robot_id));
+  ++published_;
+  if (!publishing_) {
+    ctx_->log().info("publishing robot/pose ({})", internal::source_name(e.source));
+  }
+  publishing_ = true;
+  last_source_ = e.source;
+}
+
+void PoseFusion::publish_diagnostics() {
+  const PoseFilterCounters& c = filter_->counters();
+  internal::DiagnosticValues v;
+  v.add("initialised", filter_->initialised())
+      .add("publishing", publishing_)
+      .add("source", internal::source_name(last_source_))
+      .add("poses_published", published_)
+      .add("mocap_accepted", c.mocap_accepted)
+      .add("rejected_heading", c.rejected_heading)
+      .add("rejected_position", c.rejected_position)
+      .add("rejected_old", c.rejected_old)
+      .add("initialisations", c.initialisations)
+      .add("odometry_outputs", c.odometry_outputs)
+      .add("odometry_samples", odometry_samples_)
+      .add("mocap_deadline_misses", deadline_misses_);
+  msg::DiagnosticLevel level = airpath_msg_DIAG_OK;
+  std::string text = "fusing mocap and odometry";
+  if (!filter_->initialised()) {
+    level = airpath_msg_DIAG_WARN;
+    text = "waiting for consistent mocap of rigid body " + std::to_string(config_.rigid_body_id);
+  } else if (!publishing_) {
+    level = airpath_msg_DIAG_ERROR;
+    text = "mocap lost: robot/pose left to the odometry-only writer";
+  } else if (last_source_ == PoseSourceKind::kOdometry) {
+    level = airpath_msg_DIAG_WARN;
+    text = "mocap dropout: bridging with odometry";
+  } else if (last_source_ == PoseSourceKind::kMocap) {
+    level = airpath_msg_DIAG_WARN;
+    text = "no odometry: mocap only";
+  }
+  diagnostics_->publish(level, text, v);
+}
+
+}  // namespace airpath::mocap
+
+AIRPATH_REGISTER_COMPONENT(airpath::mocap::PoseFusion, "airpath_mocap::PoseFusion")

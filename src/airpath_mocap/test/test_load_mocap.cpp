@@ -1,0 +1,58 @@
+// Copyright 2026 airpath developers. Apache-2.0.
+#include <gtest/gtest.h>
+
+#include "airpath_core/host.hpp"
+
+using airpath::core::ComponentIndex;
+using airpath::core::ConfigError;
+
+namespace {
+const char* const kTypes[] = {"airpath_mocap::NatnetClient", "airpath_mocap::SimMotive",
+                              "airpath_mocap::PoseFusion", "airpath_mocap::OdometryPose"};
+}
+
+// The host finds every component of the package by its registered name and accepts defaults.
+TEST(LoadMocap, index_lists_and_loads_every_component_with_defaults) {
+  const ComponentIndex index;
+  for (const char* type : kTypes) {
+    const auto& f = index.load(type);
+    EXPECT_EQ(f.type, type);
+    EXPECT_NO_THROW(f.validate(YAML::Node())) << type;
+    EXPECT_FALSE(f.describe().empty()) << type;
+  }
+  const auto params = index.load("airpath_mocap::SimMotive").describe();
+  const auto rate =
+      std::find_if(params.begin(), params.end(), [](const auto& p) { return p.name == "rate_hz"; });
+  ASSERT_NE(rate, params.end());
+  EXPECT_EQ(rate->unit, "Hz");
+  EXPECT_EQ(rate->default_value, "120");
+}
+
+// Bad parameters stop at validation with a message that names the problem.
+TEST(LoadMocap, bad_parameters_are_rejected_before_anything_starts) {
+  const ComponentIndex index;
+  const std::vector<std::tuple<const char*, const char*, const char*>> cases{
+      {"airpath_mocap::NatnetClient", "{transport: broadcast}", "transport"},
+      {"airpath_mocap::NatnetClient", "{server_address: motive.local}", "server_address"},
+      {"airpath_mocap::NatnetClient", "{multicast_group: 10.0.0.1}", "multicast"},
+      {"airpath_mocap::NatnetClient", "{natnet_version: '1.2'}", "natnet_version"},
+      {"airpath_mocap::NatnetClient", "{axes: 'x,z,y'}", "mirror"},
+      {"airpath_mocap::NatnetClient", "{sever_address: 127.0.0.1}", "unknown parameter"},
+      {"airpath_mocap::SimMotive", "{natnet_version: '5.0'}", "natnet_version"},
+      {"airpath_mocap::SimMotive", "{rate_hz: 0}", "rate_hz"},
+      {"airpath_mocap::SimMotive", "{flip_probability: 2}", "flip_probability"},
+      {"airpath_mocap::SimMotive", "{dropout_s: 2, dropout_every_s: 1}", "dropout_every_s"},
+      {"airpath_mocap::PoseFusion", "{heading_gate_rad: 3.5}", "heading_gate_rad"},
+      {"airpath_mocap::PoseFusion", "{max_dead_reckoning_s: 0.01}", "mocap_fresh_s"},
+      {"airpath_mocap::OdometryPose", "{initial_x_m: .nan}", "finite"},
+  };
+  for (const auto& [type, params, word] : cases) {
+    try {
+      index.load(type).validate(YAML::Load(params));
+      ADD_FAILURE() << type << " accepted " << params;
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find(word), std::string::npos)
+          << type << " " << params << ": " << e.what();
+    }
+  }
+}
