@@ -5,7 +5,7 @@ AIRPATH_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 
 # Every Debian package the project builds, tests or runs with. Keep in one place.
 AIRPATH_APT_PACKAGES=(
-  build-essential cmake git python3 pkg-config
+  build-essential cmake git python3 pkg-config iproute2
   cyclonedds-dev cyclonedds-tools
   libyaml-cpp-dev libcli11-dev libspdlog-dev libeigen3-dev libopencv-dev
   libgtest-dev libgmock-dev libbenchmark-dev python3-scipy
