@@ -93,6 +93,7 @@ int supervise(const std::vector<Child>& children) {
   int result = core::kExitOk;
   bool stopping = false;
   bool killed = false;
+  bool user_stopping = false;  ///< the user (not a child's exit) asked to stop
   std::chrono::steady_clock::time_point kill_at;
   // Each child gets one stop signal: a second SIGINT or SIGTERM reaching a host while it tears
   // down would only race with its exit.
@@ -198,10 +199,13 @@ int supervise(const std::vector<Child>& children) {
     } else {
       sig = sigwaitinfo(&signals, &info);
     }
-    if ((sig == SIGINT || sig == SIGTERM) && stopping && !killed) {
+    // Only the user's second stop signal escalates: a stop that began because a child exited
+    // by itself must still let the others tear down cleanly on the user's first Ctrl-C.
+    if ((sig == SIGINT || sig == SIGTERM) && user_stopping && !killed) {
       log->warn("{} again: not waiting any longer", sig == SIGINT ? "SIGINT" : "SIGTERM");
       kill_all();
     } else if (sig == SIGINT || sig == SIGTERM) {
+      user_stopping = true;
       log->info("{}: stopping all processes", sig == SIGINT ? "SIGINT" : "SIGTERM");
       // Ctrl-C in a terminal (SI_KERNEL) reached the whole foreground process group, children
       // included; a kill(2) aimed at the supervisor (SI_USER) is forwarded.

@@ -92,9 +92,10 @@ const char* name_of(E value, const std::array<std::pair<const char*, E>, N>& nam
 
 double duration_field(const YAML::Node& node, const char* key) {
   const double v = scalar_as<double>(node, key);
-  if (!std::isfinite(v) || v < 0.0) {
-    throw ConfigError("qos '" + std::string(key) + "' must be a finite duration >= 0 s",
-                      line_of(node));
+  // Beyond ~1e9 s the ns count nears int64's limit; 0 already means infinite.
+  if (!std::isfinite(v) || v < 0.0 || v > 1e9) {
+    throw ConfigError("qos '" + std::string(key) +
+                      "' must be a duration from 0 to 1e9 s (0: infinite)", line_of(node));
   }
   return v;
 }

@@ -73,6 +73,7 @@ TEST(Qos, bad_input_names_the_key_and_line) {
   EXPECT_THROW((void)with("sensor", "depth: many"), ConfigError);
   EXPECT_THROW((void)with("sensor", "depth: 0"), ConfigError);
   EXPECT_THROW((void)with("sensor", "deadline_s: -1"), ConfigError);
+  EXPECT_THROW((void)with("sensor", "deadline_s: 1e12"), ConfigError);  // would overflow ns
   EXPECT_THROW((void)with("sensor", "{deadline_s: 0.01, time_based_filter_s: 0.1}"), ConfigError);
   EXPECT_THROW((void)airpath::core::qos_profile("fast"), ConfigError);
 }
