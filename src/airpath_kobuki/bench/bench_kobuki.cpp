@@ -215,10 +215,8 @@ LatencyRun run_latency(bool send_on_command, int samples, dds_domainid_t domain)
                 "angular_decel_rad_s2: 0, cmd_timeout_s: 1.0}"),
      {}, {}, 1});
   core::Host host(spec, core::ComponentIndex());
-  std::atomic<bool> done{false};
   std::thread host_thread([&] {
     host.run(0.0);
-    done = true;
   });
 
   core::Participant participant(domain);
@@ -246,10 +244,8 @@ LatencyRun run_latency(bool send_on_command, int samples, dds_domainid_t domain)
   }
   std::this_thread::sleep_for(std::chrono::milliseconds(60));
   const std::vector<double> lat = robot.take_latencies_ms();
-  while (!done) {
-    host.stop(0);
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
+  // Host::stop() also takes effect when it comes before the host's executor exists.
+  host.stop(0);
   host_thread.join();
   out.samples = lat.size();
   if (!lat.empty()) {
