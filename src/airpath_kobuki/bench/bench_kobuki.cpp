@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
 #include <cstdio>
 #include <cstring>
 #include <map>
@@ -119,7 +120,17 @@ class BenchRobot {
     sent_.clear();
     return std::exchange(latencies_ms_, {});
   }
-  uint64_t base_controls() const { return base_controls_.load(); }
+  /// Waits until the driver has sent 'n' base-control commands; false at 'deadline'.
+  bool wait_for_base_controls(uint64_t n, SteadyClock::time_point deadline) {
+    std::unique_lock l(mutex_);
+    return changed_.wait_until(l, deadline, [&] { return base_controls_ >= n; });
+  }
+  /// Waits until 'n' expected commands have arrived (or 'deadline'); returns how many did.
+  size_t wait_for_latencies(size_t n, SteadyClock::time_point deadline) {
+    std::unique_lock l(mutex_);
+    changed_.wait_until(l, deadline, [&] { return latencies_ms_.size() >= n; });
+    return latencies_ms_.size();
+  }
 
  private:
   void run() {
@@ -162,7 +173,6 @@ class BenchRobot {
                     for (const Command& c : cmds) {
                       if (std::holds_alternative<RequestExtra>(c)) answer = true;
                       if (const auto* bc = std::get_if<BaseControl>(&c)) {
-                        ++base_controls_;
                         arrived(bc->speed_mm_s, arrival);
                       }
                     }
@@ -171,6 +181,8 @@ class BenchRobot {
   }
   void arrived(int16_t speed, SteadyClock::time_point at) {
     std::lock_guard l(mutex_);
+    ++base_controls_;
+    changed_.notify_all();
     const auto it = sent_.find(speed);
     if (it != sent_.end()) {
       latencies_ms_.push_back(std::chrono::duration<double, std::milli>(at - it->second).count());
@@ -180,12 +192,33 @@ class BenchRobot {
 
   int fd_;
   std::atomic<bool> stop_{false};
-  std::atomic<uint64_t> base_controls_{0};
   std::mutex mutex_;
+  std::condition_variable changed_;  // a base control arrived
+  uint64_t base_controls_ = 0;
   std::map<int16_t, SteadyClock::time_point> sent_;
   std::vector<double> latencies_ms_;
   std::thread thread_;
 };
+
+/// Waits on a status condition until 'writer' matches a reader; false at 'deadline'.
+bool wait_matched(const core::Participant& participant, core::WriterBase& writer,
+                  SteadyClock::time_point deadline) {
+  core::check(dds_set_status_mask(writer.get(), DDS_PUBLICATION_MATCHED_STATUS),
+              "dds_set_status_mask");
+  core::WaitSet waitset(participant);
+  waitset.attach(writer.get(), 1);
+  // matched_readers() reads (and so resets) the status, which clears the condition.
+  while (writer.matched_readers() == 0) {
+    const auto left = deadline - SteadyClock::now();
+    if (left <= std::chrono::nanoseconds::zero()) {
+      return false;
+    }
+    dds_attach_t triggered = 0;
+    (void)waitset.wait(&triggered, 1,
+                       std::chrono::duration_cast<std::chrono::nanoseconds>(left).count());
+  }
+  return true;
+}
 
 struct LatencyRun {
   size_t samples = 0;
@@ -225,10 +258,8 @@ LatencyRun run_latency(bool send_on_command, int samples, dds_domainid_t domain)
                                             core::qos_profile("command"), &clock);
   // Ready when the driver streams commands (versions checked) and our writer is matched.
   const auto give_up = SteadyClock::now() + std::chrono::seconds(10);
-  while ((robot.base_controls() < 5 || writer.matched_readers() == 0) &&
-         SteadyClock::now() < give_up) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
+  (void)robot.wait_for_base_controls(5, give_up);
+  (void)wait_matched(participant, writer, give_up);
   std::mt19937 rng(1);
   LatencyRun out;
   for (int k = 0; k < samples; ++k) {
@@ -242,7 +273,9 @@ LatencyRun run_latency(bool send_on_command, int samples, dds_domainid_t domain)
     writer.write(m);
     ++out.sent;
   }
-  std::this_thread::sleep_for(std::chrono::milliseconds(60));
+  // The last commands are still on their way: wait for them (bounded).
+  (void)robot.wait_for_latencies(static_cast<size_t>(out.sent),
+                                 SteadyClock::now() + std::chrono::seconds(1));
   const std::vector<double> lat = robot.take_latencies_ms();
   // Host::stop() also takes effect when it comes before the host's executor exists.
   host.stop(0);
