@@ -33,7 +33,16 @@ target_compile_options(bench_kobuki PRIVATE ${warnings})
 set_target_properties(bench_kobuki PROPERTIES INSTALL_RPATH "$ORIGIN/.."
   INSTALL_RPATH_USE_LINK_PATH TRUE)
 
-install(TARGETS airpath_kobuki LIBRARY DESTINATION lib)
+install(TARGETS airpath_kobuki EXPORT airpath_kobukiTargets LIBRARY DESTINATION lib)
+# find_package(airpath_kobuki) gives airpath_kobuki::airpath_kobuki (protocol, driver core, simulated Kobuki) to other packages.
+install(EXPORT airpath_kobukiTargets NAMESPACE airpath_kobuki:: DESTINATION share/${PROJECT_NAME}/cmake)
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/airpath_kobukiConfig.cmake [=[
+include(CMakeFindDependencyMacro)
+find_dependency(airpath_core)
+include(${CMAKE_CURRENT_LIST_DIR}/airpath_kobukiTargets.cmake)
+]=])
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/airpath_kobukiConfig.cmake DESTINATION share/${PROJECT_NAME}/cmake)
+
 install(TARGETS airpath-kobuki RUNTIME DESTINATION lib/airpath)
 install(TARGETS bench_kobuki RUNTIME DESTINATION lib/${PROJECT_NAME})
 install(DIRECTORY include/ DESTINATION include)

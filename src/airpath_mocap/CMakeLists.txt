@@ -35,7 +35,16 @@ target_compile_options(bench_mocap PRIVATE ${warnings})
 
 set_target_properties(airpath_mocap PROPERTIES INSTALL_RPATH "$ORIGIN")
 set_target_properties(airpath-mocap bench_mocap PROPERTIES INSTALL_RPATH "$ORIGIN/..")
-install(TARGETS airpath_mocap_core airpath_mocap LIBRARY DESTINATION lib)
+install(TARGETS airpath_mocap_core EXPORT airpath_mocapTargets LIBRARY DESTINATION lib)
+install(TARGETS airpath_mocap LIBRARY DESTINATION lib)
+# find_package(airpath_mocap) gives airpath_mocap::airpath_mocap_core (NatNet codec, simulator core, pose filter) to other packages.
+install(EXPORT airpath_mocapTargets NAMESPACE airpath_mocap:: DESTINATION share/${PROJECT_NAME}/cmake)
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/airpath_mocapConfig.cmake [=[
+include(CMakeFindDependencyMacro)
+include(${CMAKE_CURRENT_LIST_DIR}/airpath_mocapTargets.cmake)
+]=])
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/airpath_mocapConfig.cmake DESTINATION share/${PROJECT_NAME}/cmake)
+
 install(TARGETS airpath-mocap RUNTIME DESTINATION lib/airpath)
 install(TARGETS bench_mocap RUNTIME DESTINATION lib/airpath_mocap)
 install(DIRECTORY include/ DESTINATION include)

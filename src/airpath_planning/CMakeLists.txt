@@ -12,7 +12,8 @@ set(warnings -Wall -Wextra -Wpedantic -Werror)
 
 # The algorithms (no DDS), used by the component, the CLI, the benchmark and the tests.
 add_library(airpath_planning_core SHARED src/spline_core.cpp src/arc_length_core.cpp
-  src/floor_mapping_core.cpp src/trajectory_core.cpp src/planner_core.cpp src/point_csv.cpp)
+  src/floor_mapping_core.cpp src/trajectory_core.cpp src/planner_core.cpp src/point_csv.cpp
+  src/deviation_core.cpp)
 target_include_directories(airpath_planning_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_compile_options(airpath_planning_core PRIVATE ${warnings})
@@ -31,7 +32,16 @@ foreach(exe airpath-spline bench_spline)
   set_target_properties(${exe} PROPERTIES INSTALL_RPATH "$ORIGIN/../../lib")
 endforeach()
 
-install(TARGETS airpath_planning_core airpath_planning LIBRARY DESTINATION lib)
+install(TARGETS airpath_planning_core EXPORT airpath_planningTargets LIBRARY DESTINATION lib)
+install(TARGETS airpath_planning LIBRARY DESTINATION lib)
+# find_package(airpath_planning) gives airpath_planning::airpath_planning_core (spline, trajectory, deviation) to other packages.
+install(EXPORT airpath_planningTargets NAMESPACE airpath_planning:: DESTINATION share/${PROJECT_NAME}/cmake)
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/airpath_planningConfig.cmake [=[
+include(CMakeFindDependencyMacro)
+include(${CMAKE_CURRENT_LIST_DIR}/airpath_planningTargets.cmake)
+]=])
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/airpath_planningConfig.cmake DESTINATION share/${PROJECT_NAME}/cmake)
+
 install(TARGETS airpath-spline RUNTIME DESTINATION lib/airpath)
 install(TARGETS bench_spline RUNTIME DESTINATION lib/${PROJECT_NAME})
 install(PROGRAMS scripts/bench_spline_scipy.py DESTINATION share/${PROJECT_NAME})
@@ -42,7 +52,7 @@ include(CTest)
 if(BUILD_TESTING)
   find_package(GTest REQUIRED)
   include(GoogleTest)
-  foreach(unit spline arc_length floor_mapping trajectory planner_core point_csv spline_cli
+  foreach(unit deviation spline arc_length floor_mapping trajectory planner_core point_csv spline_cli
           load_planner)
     add_executable(test_${unit} test/test_${unit}.cpp)
     target_link_libraries(test_${unit} airpath_planning GTest::gtest_main)

@@ -59,6 +59,16 @@ void SimMotive::Config::validate() const {
   AIRPATH_CONFIG_CHECK(flip_frames >= 1, "flip_frames must be >= 1");
   AIRPATH_CONFIG_CHECK(extra_static_bodies >= 0 && extra_static_bodies <= 100,
                        "extra_static_bodies must be 0-100");
+  AIRPATH_CONFIG_CHECK(leader_figure == "circle" || leader_figure == "line",
+                       "leader_figure must be circle or line");
+  AIRPATH_CONFIG_CHECK(!leader || (leader_rigid_body_id != rigid_body_id &&
+                                   (leader_rigid_body_id < 100 ||
+                                    leader_rigid_body_id >= 100 + extra_static_bodies)),
+                       "leader_rigid_body_id must differ from rigid_body_id and the static bodies");
+  AIRPATH_CONFIG_CHECK(leader_radius_m > 0 && leader_speed_m_s >= 0 && leader_start_s >= 0 &&
+                           leader_length_m >= 0 && std::isfinite(leader_x_m) &&
+                           std::isfinite(leader_y_m) && std::isfinite(leader_yaw_rad),
+                       "leader_radius_m must be > 0, leader speed, start and length >= 0");
   AIRPATH_CONFIG_CHECK(client_timeout_s > 0 && diagnostics_period_s > 0, "periods must be > 0 s");
   AIRPATH_CONFIG_CHECK(max_catch_up_frames >= 1, "max_catch_up_frames must be >= 1");
 }
@@ -92,6 +102,16 @@ void SimMotive::configure(core::Context& ctx) {
   s.flip_probability = config_.flip_probability;
   s.flip_frames = config_.flip_frames;
   s.extra_static_bodies = config_.extra_static_bodies;
+  s.leader.enabled = config_.leader;
+  s.leader.rigid_body_id = config_.leader_rigid_body_id;
+  s.leader.figure = config_.leader_figure;
+  s.leader.x_m = config_.leader_x_m;
+  s.leader.y_m = config_.leader_y_m;
+  s.leader.yaw_rad = config_.leader_yaw_rad;
+  s.leader.radius_m = config_.leader_radius_m;
+  s.leader.speed_m_s = config_.leader_speed_m_s;
+  s.leader.start_s = config_.leader_start_s;
+  s.leader.length_m = config_.leader_length_m;
   s.seed = config_.seed;
   s.multicast = config_.transport == "multicast";
   s.multicast_group = group;

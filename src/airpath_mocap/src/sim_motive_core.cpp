@@ -85,6 +85,20 @@ std::optional<Pose2> GroundTruthTrack::at(int64_t t, int64_t max_extrapolation_n
 
 // ---------------------------------------------------------------------------------------------
 
+Pose2 leader_pose(const LeaderSettings& leader, double t_s) {
+  const double d = leader.speed_m_s * std::max(0.0, t_s - leader.start_s);
+  if (leader.figure == "line") {
+    const double travelled = std::min(d, leader.length_m);
+    return Pose2{leader.x_m + travelled * std::cos(leader.yaw_rad),
+                 leader.y_m + travelled * std::sin(leader.yaw_rad), wrap_angle(leader.yaw_rad)};
+  }
+  // Circle: starts at angle 'yaw_rad' on the circle, moves counter-clockwise.
+  const double angle = leader.yaw_rad + d / leader.radius_m;
+  return Pose2{leader.x_m + leader.radius_m * std::cos(angle),
+               leader.y_m + leader.radius_m * std::sin(angle),
+               wrap_angle(angle + 0.5 * std::numbers::pi)};
+}
+
 MotiveSimulator::MotiveSimulator(SimMotiveSettings settings, int64_t start_ns)
 : settings_(std::move(settings)),
   start_ns_(start_ns),
@@ -167,6 +181,10 @@ bool MotiveSimulator::make_frame(uint64_t k, int64_t transmit_ns, natnet::FrameO
   add_body(f, s.rigid_body_id, pose, tracked);
   for (int i = 0; i < s.extra_static_bodies; ++i) {
     add_body(f, 100 + i, Pose2{0.5 + 0.3 * i, -1.0, 0.0}, true);
+  }
+  if (s.leader.enabled) {
+    add_body(f, s.leader.rigid_body_id,
+             leader_pose(s.leader, 1e-9 * static_cast<double>(exposure - start_ns_)), true);
   }
   ++counters_.frames_made;
   return true;
@@ -269,6 +287,9 @@ natnet::ModelDefinitions MotiveSimulator::model_definitions() const {
   d.rigid_bodies.push_back(body(s.rigid_body_id, s.rigid_body_name));
   for (int i = 0; i < s.extra_static_bodies; ++i) {
     d.rigid_bodies.push_back(body(100 + i, "static_" + std::to_string(i)));
+  }
+  if (s.leader.enabled) {
+    d.rigid_bodies.push_back(body(s.leader.rigid_body_id, s.leader.name));
   }
   return natnet::normalized(std::move(d), s.version);
 }

@@ -175,3 +175,53 @@ TEST(GroundTruthTrack, extrapolates_only_within_the_timeout) {
   EXPECT_NEAR(p->x_m, 0.1, 1e-9);  // 1 m/s for 0.1 s
   EXPECT_FALSE(t.at(300 * kMs, 200 * kMs).has_value());
 }
+
+TEST(MotiveSimulator, streams_a_leader_moving_on_its_circle_at_its_speed) {
+  mocap::SimMotiveSettings s = quiet();
+  s.latency_s = 0.0;
+  s.leader.enabled = true;
+  s.leader.rigid_body_id = 7;
+  s.leader.x_m = 1.0;
+  s.leader.y_m = 0.5;
+  s.leader.radius_m = 0.8;
+  s.leader.speed_m_s = 0.2;
+  s.leader.start_s = 1.0;
+  mocap::MotiveSimulator sim(s, 0);
+  sim.add_ground_truth(0, {0.0, 0.0, 0.0}, 0.0, 0.0);
+  const auto leader_at = [&](uint64_t k) {
+    natnet::FrameOfData f;
+    EXPECT_TRUE(sim.make_frame(k, sim.due_ns(k), f));
+    EXPECT_EQ(f.rigid_bodies.size(), 2u);
+    std::swap(f.rigid_bodies[0], f.rigid_bodies[1]);
+    EXPECT_EQ(f.rigid_bodies[0].id, 7);
+    return body_pose(f);
+  };
+  // Frame 60 (0.5 s): still at the start angle 0, heading +90 deg (counter-clockwise).
+  const mocap::Pose2 still = leader_at(60);
+  EXPECT_NEAR(still.x_m, 1.8, 1e-6);
+  EXPECT_NEAR(still.y_m, 0.5, 1e-6);
+  EXPECT_NEAR(still.yaw_rad, std::numbers::pi / 2, 1e-6);
+  // Frame 360 (3 s): 2 s of motion = 0.4 m of arc = 0.5 rad.
+  const mocap::Pose2 moved = leader_at(360);
+  EXPECT_NEAR(moved.x_m, 1.0 + 0.8 * std::cos(0.5), 1e-6);
+  EXPECT_NEAR(moved.y_m, 0.5 + 0.8 * std::sin(0.5), 1e-6);
+  EXPECT_NEAR(moved.yaw_rad, 0.5 + std::numbers::pi / 2, 1e-6);
+  const natnet::ModelDefinitions d = sim.model_definitions();
+  ASSERT_EQ(d.rigid_bodies.size(), 2u);
+  EXPECT_EQ(d.rigid_bodies[1].id, 7);
+  EXPECT_EQ(d.rigid_bodies[1].name, "leader");
+}
+
+TEST(LeaderPose, a_line_stops_after_its_length) {
+  mocap::LeaderSettings l;
+  l.figure = "line";
+  l.x_m = 0.0;
+  l.y_m = 0.0;
+  l.yaw_rad = std::numbers::pi / 2;
+  l.speed_m_s = 0.5;
+  l.start_s = 0.0;
+  l.length_m = 1.0;
+  EXPECT_NEAR(mocap::leader_pose(l, 1.0).y_m, 0.5, 1e-12);
+  EXPECT_NEAR(mocap::leader_pose(l, 10.0).y_m, 1.0, 1e-12);
+  EXPECT_NEAR(mocap::leader_pose(l, 10.0).x_m, 0.0, 1e-12);
+}

@@ -54,6 +54,16 @@ class SimMotive : public core::Component {
     double flip_probability = 0.0;
     int32_t flip_frames = 1;
     int32_t extra_static_bodies = 0;
+    bool leader = false;
+    int32_t leader_rigid_body_id = 2;
+    std::string leader_figure = "circle";
+    double leader_x_m = 1.0;
+    double leader_y_m = 0.0;
+    double leader_yaw_rad = 0.0;
+    double leader_radius_m = 1.0;
+    double leader_speed_m_s = 0.15;
+    double leader_start_s = 2.0;
+    double leader_length_m = 3.0;
     uint32_t seed = 1;
     double client_timeout_s = 5.0;
     int32_t max_catch_up_frames = 8;
@@ -88,6 +98,17 @@ class SimMotive : public core::Component {
         "per-frame probability of a 180 deg heading flip");
       a("flip_frames", flip_frames, "", "frames one flip lasts");
       a("extra_static_bodies", extra_static_bodies, "", "additional rigid bodies standing still");
+      a("leader", leader, "", "stream a moving 'leader' rigid body too (follow mode)");
+      a("leader_rigid_body_id", leader_rigid_body_id, "", "streaming id of the leader");
+      a("leader_figure", leader_figure, "", "leader motion: circle (counter-clockwise) or line");
+      a("leader_x_m", leader_x_m, "m", "circle centre or line start, map");
+      a("leader_y_m", leader_y_m, "m", "circle centre or line start, map");
+      a("leader_yaw_rad", leader_yaw_rad, "rad",
+        "circle: start angle on the circle; line: direction of travel");
+      a("leader_radius_m", leader_radius_m, "m", "circle radius");
+      a("leader_speed_m_s", leader_speed_m_s, "m/s", "leader speed");
+      a("leader_start_s", leader_start_s, "s", "leader stands still until this long after start");
+      a("leader_length_m", leader_length_m, "m", "line: distance after which the leader stops");
       a("seed", seed, "", "seed of noise and faults");
       a("client_timeout_s", client_timeout_s, "s",
         "forget a silent unicast client after this long");

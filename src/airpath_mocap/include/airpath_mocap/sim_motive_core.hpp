@@ -17,6 +17,26 @@
 namespace airpath::mocap {
 
 /// What the simulated Motive streams and which faults it injects.
+/// A second, moving rigid body for follow mode: the "leader" someone carries around the room.
+/// It moves at a constant speed on a circle (counter-clockwise) or along a straight line that
+/// ends after 'length_m', starting 'start_s' after the simulator starts; map frame.
+struct LeaderSettings {
+  bool enabled = false;
+  int32_t rigid_body_id = 2;
+  std::string name = "leader";
+  std::string figure = "circle";  ///< circle | line
+  double x_m = 1.0;               ///< circle: centre; line: start
+  double y_m = 0.0;
+  double yaw_rad = 0.0;           ///< line: direction of travel
+  double radius_m = 1.0;          ///< circle radius
+  double speed_m_s = 0.15;
+  double start_s = 2.0;           ///< standing still before this
+  double length_m = 3.0;          ///< line: stops after this distance
+};
+
+/// Where the leader is 't_s' seconds after the simulator's start (heading along its motion).
+Pose2 leader_pose(const LeaderSettings& leader, double t_s);
+
 struct SimMotiveSettings {
   natnet::Version version{4, 1, 0, 0};
   std::array<uint8_t, 4> app_version{3, 1, 0, 0};  ///< Motive 3.1 streams NatNet 4.1
@@ -39,6 +59,7 @@ struct SimMotiveSettings {
   double flip_probability = 0.0;       ///< per frame: a 180 deg heading flip starts
   int flip_frames = 1;                 ///< frames one flip lasts
   int extra_static_bodies = 0;         ///< more rigid bodies (ids 100, 101, ...) standing still
+  LeaderSettings leader;               ///< an optional moving body for follow mode
   uint64_t seed = 1;
   uint64_t clock_frequency_hz = 10'000'000;  ///< high-resolution clock of the camera stamps
   bool multicast = true;
