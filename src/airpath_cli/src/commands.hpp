@@ -15,12 +15,15 @@ namespace airpath::cli {
 /// (wall-clock ns since the Unix epoch at which the supervisor started).
 inline constexpr const char* kClockEpochEnv = "AIRPATH_CLOCK_EPOCH_NS";
 
+/// Component type whose `record_dir` parameter `airpath run --record DIR` sets.
+inline constexpr const char* kEvaluatorType = "airpath_eval::Evaluator";
 /// Options of `airpath run`.
 struct RunOptions {
   std::string deploy;
   std::string process;                   ///< empty: every process of this machine, as children
   std::vector<std::string> sets;         ///< "instance.param=value"
   double duration_s = 0.0;               ///< 0: until stopped
+  std::string record_dir;                ///< --record: the evaluators' run folder (empty: theirs)
   std::optional<dds_domainid_t> domain;  ///< overrides the deploy's domain_id
 };
 

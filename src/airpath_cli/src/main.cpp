@@ -163,8 +163,12 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--process", run.process, "Run only this process, in this OS process");
   run_cmd->add_option("--set", run.sets, "Override a parameter: INSTANCE.PARAM=VALUE (repeatable)")
     ->allow_extra_args(false);
+  run_cmd->add_option("--record", run.record_dir,
+                      "Folder the deploy's evaluator writes its run report to (planned.csv, "
+                      "actual.csv, report.json, plot.png)");
   run_cmd->add_option("--duration", run.duration_s,
-                      "Stop after this many seconds of clock time (default: until stopped)")
+                      "Stop after this many seconds of clock time (default: until stopped; an "
+                      "upper bound for runs that end by themselves)")
     ->check(CLI::Range(0.0, airpath::core::Host::kMaxDurationS));
 
   std::string component_type;

@@ -56,6 +56,18 @@ struct Child {
   std::vector<std::string> argv;
 };
 
+/// 'text' as a YAML double-quoted scalar.
+std::string yaml_quoted(const std::string& text) {
+  std::string out = "\"";
+  for (const char c : text) {
+    if (c == '"' || c == '\\') {
+      out += '\\';
+    }
+    out += c;
+  }
+  return out + "\"";
+}
+
 /// Shell-style exit code: the exit status, or 128 + the signal that killed the process.
 int exit_code_of(int status) {
   if (WIFEXITED(status)) {
@@ -286,6 +298,8 @@ int run_deploy(const RunOptions& options) {
     pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
   }
   std::vector<ParamOverride> sets;
+  RunOptions effective = options;  // what the children are started with
+  effective.record_dir.clear();
   try {
     for (const auto& text : options.sets) {
       sets.push_back(ParamOverride::parse(text));
@@ -296,6 +310,29 @@ int run_deploy(const RunOptions& options) {
   }
   try {
     Deploy deploy = load_deploy(options.deploy, sets);
+    if (!options.record_dir.empty()) {
+      // --record DIR is `--set E.record_dir=DIR` for every evaluator E of the deploy; the
+      // children get the --set, so they agree on the folder whatever their working directory.
+      std::vector<std::string> evaluators;
+      for (const auto& p : deploy.processes) {
+        for (const auto& instance : p.spec.instances) {
+          if (instance.type == kEvaluatorType) {
+            evaluators.push_back(instance.name);
+          }
+        }
+      }
+      if (evaluators.empty()) {
+        throw DeployError(deploy.file, deploy.processes_line,
+                          std::string("--record needs an instance of type ") + kEvaluatorType +
+                            " in the deploy, and there is none");
+      }
+      const std::string folder = std::filesystem::absolute(options.record_dir).string();
+      for (const auto& name : evaluators) {
+        sets.push_back(ParamOverride{name, "record_dir", yaml_quoted(folder)});
+        effective.sets.push_back(sets.back().text());
+      }
+      deploy = load_deploy(options.deploy, sets);
+    }
     if (options.domain) {
       deploy.domain_id = *options.domain;
       for (auto& p : deploy.processes) {
@@ -334,7 +371,7 @@ int run_deploy(const RunOptions& options) {
     if (const char* epoch = std::getenv(kClockEpochEnv); epoch == nullptr || *epoch == '\0') {
       setenv(kClockEpochEnv, std::to_string(wall_now_ns()).c_str(), 1);
     }
-    return supervise(child_commands(deploy, local, options));
+    return supervise(child_commands(deploy, local, effective));
   } catch (const DeployError& e) {
     std::cerr << e.what() << '\n';
     return core::kExitBadInput;
