@@ -1,0 +1,11 @@
+# Parameters of airpath_eval::Evaluator with their defaults (`airpath components` lists them).
+# Copy the keys you change into the `params:` map of the instance in a deploy file.
+actual_source: ground_truth   # ground_truth: sim/ground_truth (sensor); pose: robot/pose (pose)
+robot_id: 0                   # robot_id of control/status and of the poses
+record_dir: ""                # "": runs/<UTC yyyymmdd-hhmmss>-traj<id> under the working directory;
+                              # set: the first run writes here, later ones record_dir/run-2, ...
+settle_s: 0.5                 # keep recording this long after FINISHED or STOPPED
+exit_when_done: false         # true: stop the process after the first run folder
+                              # (exit 0 if the follower finished, 1 otherwise)
+timeout_s: 0.0                # > 0: a run without FINISHED/STOPPED this long after FOLLOWING is
+                              # written as not finished, reason "timeout"

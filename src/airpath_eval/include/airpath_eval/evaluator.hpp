@@ -1,0 +1,84 @@
+// Copyright 2026 airpath developers. Apache-2.0.
+#ifndef AIRPATH_EVAL__EVALUATOR_HPP_
+#define AIRPATH_EVAL__EVALUATOR_HPP_
+
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "airpath_core/component.hpp"
+#include "airpath_eval/run_recorder.hpp"
+
+namespace airpath::eval {
+
+/// Records every run of the path follower and writes its run folder (planned.csv, actual.csv,
+/// report.json, plot.png).
+///
+/// Reads `plan/trajectory` (Trajectory, latched), `control/status` (FollowerStatus, state) and
+/// the actual path: `sim/ground_truth` (Pose2D, sensor) or `robot/pose` (Pose2D, pose), both
+/// base_link in map, filtered by robot_id. A run starts with FOLLOWING for a trajectory and
+/// takes the poses stamped from then on; FINISHED or STOPPED ends it, settle_s later (a timer)
+/// the folder is written and one line with RMS, maximum, duration and the folder is logged.
+/// With timeout_s, a run without an end that long after FOLLOWING is written as not finished
+/// ("timeout"). With exit_when_done the process then stops: exit code 0 if the follower
+/// finished, 1 if it stopped on a fault, timed out or the folder could not be written.
+/// States: configured = readers exist; active = runs are recorded; deactivate() writes a run
+/// still open (not finished: "shutdown"), so a --duration limit still leaves a report.
+class Evaluator : public core::Component {
+ public:
+  struct Config {
+    std::string actual_source = "ground_truth";
+    int64_t robot_id = 0;
+    std::string record_dir;
+    double settle_s = 0.5;
+    bool exit_when_done = false;
+    double timeout_s = 0.0;
+
+    template <class A>
+    void visit(A& a) {
+      a("actual_source", actual_source, "",
+        "ground_truth (sim/ground_truth, simulation) or pose (robot/pose, e.g. fused mocap)");
+      a("robot_id", robot_id, "", "robot_id of the follower status and poses to record");
+      a("record_dir", record_dir, "",
+        "run folder to write (later runs: record_dir/run-2, ...); empty: "
+        "runs/<UTC yyyymmdd-hhmmss>-traj<id> under the working directory");
+      a("settle_s", settle_s, "s", "keep recording poses this long after FINISHED or STOPPED");
+      a("exit_when_done", exit_when_done, "",
+        "stop the process after the first run folder (exit 0 finished, 1 otherwise)");
+      a("timeout_s", timeout_s, "s",
+        "write a not-finished report this long after FOLLOWING without an end (0: never)");
+    }
+    /// Throws ConfigError naming the first bad parameter.
+    void validate() const;
+  };
+
+  void configure(core::Context& ctx) override;
+  void deactivate() override;
+  void cleanup() override;
+
+ private:
+  void on_status(const FollowerUpdate& update);
+  void on_end_of_settle();
+  void on_timeout();
+  // write(), then stops the process if exit_when_done.
+  void finish(RunData run);
+  // Writes the run's folder and logs one line; false (after logging why) if it could not.
+  bool write(RunData run);
+
+  core::Context* ctx_ = nullptr;
+  Config config_;
+  std::optional<RunRecorder> recorder_;
+  size_t runs_written_ = 0;  // runs given a folder so far (record_dir, record_dir/run-2, ...)
+  bool done_ = false;  // exit_when_done and a run was written: ignore the rest
+  std::unique_ptr<core::Reader<msg::Trajectory>> trajectory_reader_;
+  std::unique_ptr<core::Reader<msg::FollowerStatus>> status_reader_;
+  std::unique_ptr<core::Reader<msg::Pose2D>> pose_reader_;
+  std::unique_ptr<core::Timer> settle_timer_;
+  std::unique_ptr<core::Timer> timeout_timer_;
+};
+
+}  // namespace airpath::eval
+
+#endif  // AIRPATH_EVAL__EVALUATOR_HPP_

@@ -1,0 +1,112 @@
+// Copyright 2026 airpath developers. Apache-2.0.
+#ifndef AIRPATH_EVAL__EVALUATOR_CORE_HPP_
+#define AIRPATH_EVAL__EVALUATOR_CORE_HPP_
+
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "airpath_planning/spline_core.hpp"
+
+namespace airpath::eval {
+
+using planning::Vec2;
+
+/// One sample of the planned trajectory (map frame), as the planner published it.
+struct PlannedSample {
+  double s_m = 0.0;        ///< arc length from the start
+  double t_s = 0.0;        ///< planned time from the start
+  double x_m = 0.0;
+  double y_m = 0.0;
+  double yaw_rad = 0.0;    ///< path heading, counter-clockwise from +x
+  double kappa_1_m = 0.0;  ///< signed curvature, left turn positive
+  double v_m_s = 0.0;      ///< planned speed
+};
+
+/// One pose of the robot's base_link in map during the run.
+struct ActualSample {
+  double t_s = 0.0;  ///< stamp relative to the run start (NaN when unknown, e.g. a CSV without t_s)
+  double x_m = 0.0;
+  double y_m = 0.0;
+  double yaw_rad = 0.0;
+  uint32_t source = 0;  ///< Pose2D PoseSource of the sample (0: unknown)
+};
+
+/// Controller parameters as the follower reported them, in its order.
+using Settings = std::vector<std::pair<std::string, std::string>>;
+
+/// Everything recorded about one run of the follower over one trajectory.
+struct RunData {
+  uint32_t trajectory_id = 0;
+  std::string controller;         ///< seed_arc, pure_pursuit, tracking, ... (empty: unknown)
+  Settings settings;
+  std::string actual_source;      ///< "ground_truth" or "pose" (empty: unknown, offline)
+  int64_t start_ns = 0;           ///< clock stamp of the follower's FOLLOWING status (0: unknown)
+  int64_t end_ns = 0;             ///< clock stamp of FINISHED/STOPPED or the timeout (0: unknown)
+  std::optional<bool> finished;   ///< true: FINISHED; false: STOPPED or timed out; none: unknown
+  std::string reason;             ///< why it did not finish ("bumper", "timeout", ...)
+  std::vector<PlannedSample> planned;
+  std::vector<ActualSample> actual;
+};
+
+/// The figures of a run (report.json).
+struct Report {
+  double rms_mm = 0.0;   ///< RMS of the shortest distance of each actual point to the plan
+  double max_mm = 0.0;   ///< largest such distance
+  double mean_mm = 0.0;  ///< mean of the distances
+  /// From the first actual sample to the end (FINISHED); without an end stamp, to the last
+  /// sample; none when the samples carry no time.
+  std::optional<double> duration_s;
+  double path_length_m = 0.0;    ///< planned length (last s_m)
+  double actual_length_m = 0.0;  ///< length of the polyline through the actual samples
+  double goal_error_mm = 0.0;    ///< last actual position to the last planned sample
+  size_t samples = 0;            ///< actual samples evaluated
+  std::string controller;
+  Settings settings;
+  uint32_t trajectory_id = 0;
+  std::optional<bool> finished;
+  std::string reason;
+  std::string actual_source;
+};
+
+/// The report of 'run'. Throws std::invalid_argument if it has no planned or no actual samples.
+///
+/// Distances are to the planned polyline (airpath_planning's PolylineDistance), as the seed
+/// measured its runs.
+Report evaluate(const RunData& run);
+
+/// report.json text: pretty-printed (two spaces), keys in the order of Report's fields, doubles
+/// in shortest round-trip form, unknown values as null, settings as an object; ends in '\n'.
+std::string report_json(const Report& report);
+
+/// The planned and actual positions of 'run' (map, m).
+std::vector<Vec2> planned_points(const RunData& run);
+std::vector<Vec2> actual_points(const RunData& run);
+
+/// The files of a run folder.
+inline constexpr const char* kPlannedCsv = "planned.csv";
+inline constexpr const char* kActualCsv = "actual.csv";
+inline constexpr const char* kReportJson = "report.json";
+inline constexpr const char* kPlotPng = "plot.png";
+
+/// Writes 'dir'/{planned.csv, actual.csv, report.json, plot.png}, creating 'dir' and its
+/// parents. Throws std::runtime_error naming the path that failed.
+void write_run_folder(const std::filesystem::path& dir, const RunData& run, const Report& report);
+
+/// The folder of the 'run_number'-th run (1, 2, ...) of a process: with 'record_dir' set, run 1
+/// writes 'record_dir' itself and run k 'record_dir'/run-k; without, every run writes
+/// runs/'utc_stamp'-traj'trajectory_id' (relative to the working directory), with "-2", "-3",
+/// ... appended if that folder exists already.
+std::filesystem::path run_folder(const std::string& record_dir, size_t run_number,
+                                 uint32_t trajectory_id, const std::string& utc_stamp);
+
+/// Writes 'text' to 'path'; throws std::runtime_error "cannot write 'path': reason".
+void write_text_file(const std::filesystem::path& path, const std::string& text);
+
+}  // namespace airpath::eval
+
+#endif  // AIRPATH_EVAL__EVALUATOR_CORE_HPP_

@@ -1,0 +1,25 @@
+find_package(GTest REQUIRED)
+
+# eval_test(<name> [LABELS ...] [TIMEOUT s]): test/<name>.cpp against the package's libraries.
+function(eval_test name)
+  cmake_parse_arguments(T "" "TIMEOUT" "LABELS" ${ARGN})
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} airpath_eval ${OpenCV_LIBS} nlohmann_json::nlohmann_json
+    GTest::gtest_main)
+  target_compile_options(${name} PRIVATE ${warnings})
+  target_compile_definitions(${name} PRIVATE AIRPATH_EVAL_CLI="$<TARGET_FILE:airpath-eval>")
+  add_test(NAME ${name} COMMAND ${name})
+  airpath_test_environment(${name})
+  if(T_LABELS)
+    set_tests_properties(${name} PROPERTIES LABELS "${T_LABELS}")
+  endif()
+  set_tests_properties(${name} PROPERTIES TIMEOUT ${T_TIMEOUT})
+endfunction()
+
+eval_test(test_evaluator_core TIMEOUT 30)
+eval_test(test_run_csv TIMEOUT 30)
+eval_test(test_plot TIMEOUT 30)
+eval_test(test_run_recorder TIMEOUT 30)
+eval_test(test_eval_cli TIMEOUT 60)
+eval_test(test_load_evaluator TIMEOUT 30)
+eval_test(test_evaluator_host LABELS system TIMEOUT 120)
