@@ -1,0 +1,43 @@
+# Parameters of airpath_control::PathFollower with their defaults (`airpath components` lists them).
+# Copy the keys you change into the `params:` map of the instance in a deploy file.
+mode: path                    # path: follow plan/trajectory; follow: a moving target
+controller: pure_pursuit      # seed_arc | pure_pursuit | tracking (README: the benchmark)
+robot_id: 0
+rate_hz: 50.0
+seed_period_s: 1.0            # seed_arc: one arc per period (tau)
+predict: true                 # control from the pose predicted over latency_s + wheel_lag_s
+latency_s: 0.1                # command to wheel dead time: measure it on the robot
+wheel_lag_s: 0.04
+pose_timeout_s: 0.2           # no fresher pose: zero command, IDLE
+pose_lost_s: 1.0              # stale this much longer: STOPPED until a new trajectory
+goal_tolerance_m: 0.002
+goal_timeout_s: 10.0
+align_heading_rad: 0.05       # 50 Hz laws turn in place first when the heading is further off (0: never)
+align_w_max_rad_s: 1.5
+v_max_m_s: 0.7                # Kobuki limits: ../shared/reference/kobuki.md section 4
+w_max_rad_s: 3.141592653589793
+wheel_max_m_s: 0.7
+a_accel_m_s2: 0.5             # firmware limits (airpath_kobuki AccelerationLimits)
+a_decel_m_s2: 0.6
+alpha_accel_rad_s2: 3.5
+alpha_decel_rad_s2: 4.2
+lookahead_m: 0.04             # pure_pursuit
+pp_speed_m_s: 0.3
+pp_min_radius_m: 0.4
+pp_min_speed_m_s: 0.05
+approach_dist_m: 0.3
+approach_min_speed_m_s: 0.02
+a_lat_max_m_s2: 0.5
+curvature_margin: 0.8
+track_k_x_1_s: 4.0            # tracking (Kanayama): K_y = (w_n / v_r)^2, K_theta = 2 zeta w_n / v_r
+track_w_n_rad_s: 6.0
+track_zeta: 0.9
+track_min_gain_speed_m_s: 0.05
+track_max_lead_s: 0.1
+follow_source: mocap          # follow mode: mocap (leader_rigid_body_id) or target (target/point)
+leader_rigid_body_id: 2
+target_id: -1                 # -1: any target_id
+standoff_m: 0.5
+follow_k_distance_1_s: 1.5
+follow_k_bearing_1_s: 4.0
+status_period_s: 1.0

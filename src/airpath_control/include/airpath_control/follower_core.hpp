@@ -1,0 +1,144 @@
+// Copyright 2026 airpath developers. Apache-2.0.
+#ifndef AIRPATH_CONTROL__FOLLOWER_CORE_HPP_
+#define AIRPATH_CONTROL__FOLLOWER_CORE_HPP_
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "airpath_control/controller_core.hpp"
+#include "airpath_control/follow_core.hpp"
+#include "airpath_control/motion_core.hpp"
+
+namespace airpath::control {
+
+/// What the follower is doing (airpath::msg::FollowerState).
+enum class FollowerState {
+  kIdle,       ///< no trajectory (or target) yet, or waiting for a fresh pose
+  kFollowing,  ///< driving the trajectory (or after the target)
+  kFinished,   ///< reached the end of the trajectory and stopped
+  kStopped,    ///< stopped on a fault; reason() says which
+};
+
+const char* to_string(FollowerState s) noexcept;
+
+/// Everything the follower core needs; the component's Config maps onto it.
+struct FollowerSettings {
+  std::string controller = "pure_pursuit";  ///< seed_arc, pure_pursuit or tracking
+  bool follow_mode = false;             ///< follow a moving target instead of a trajectory
+  double rate_hz = 50.0;                ///< tick rate (the component's timer)
+  bool predict = true;                  ///< control from the pose predicted over the latency
+  ActuatorModel actuator;               ///< latency, wheel lag and firmware limits to predict
+  double pose_timeout_s = 0.2;          ///< no pose newer than this: zero command (IDLE)
+  /// Stale for this much longer than pose_timeout_s: STOPPED ("pose lost"); a new trajectory
+  /// starts again.
+  double pose_lost_s = 1.0;
+  double goal_tolerance_m = 0.002;      ///< stop once the predicted resting point is this close
+  /// At the end of the reference for this long without reaching the goal: FINISHED anyway,
+  /// with the reason "goal not reached".
+  double goal_timeout_s = 10.0;
+  /// A 50 Hz law starts with a turn in place when the robot's heading is this far from the
+  /// path's first tangent (0: never). The planner anchors the drawing at the robot but the
+  /// stroke's first direction is the person's, so the start often points elsewhere; turning
+  /// first keeps the start on the curve instead of cutting a loop into it.
+  double align_heading_rad = 0.05;
+  double align_w_max_rad_s = 1.5;       ///< yaw rate of that turn
+  MotionLimits limits;
+  ControllerParams params;
+  FollowParams follow;
+
+  /// Throws std::invalid_argument naming the first bad setting.
+  void validate() const;
+};
+
+/// The path follower without DDS: trajectories, poses, safety inputs and the clock in,
+/// one velocity command per tick out.
+///
+/// States: IDLE (no trajectory, or no fresh pose) -> FOLLOWING -> FINISHED, or STOPPED with a
+/// reason. The command is zero in every state but FOLLOWING, and the limiter's output (speed
+/// and acceleration limits at the tick rate) while following. A new trajectory replaces the old
+/// one at once. Bumper, cliff or wheel drop: STOPPED and zero until the next trajectory (the
+/// input must be clear by then). No pose newer than pose_timeout_s: zero and IDLE ("stale
+/// pose"), FOLLOWING again (the reference clock paused) when poses return; stale for
+/// pose_lost_s more: STOPPED ("pose lost"). A 50 Hz law first turns in place (on the predicted
+/// heading) when the robot points more than align_heading_rad away from the path. At the end of the path the command ramps down
+/// within the deceleration limits once the predicted resting point is within goal_tolerance_m
+/// of the goal or past it, then FINISHED.
+class FollowerCore {
+ public:
+  /// Throws std::invalid_argument if 'settings' do not validate.
+  explicit FollowerCore(FollowerSettings settings);
+
+  /// Starts following 'samples' (`map`) at once; throws std::invalid_argument for a trajectory
+  /// that cannot be followed (the follower is left as it was).
+  void set_trajectory(std::vector<TrajectorySample> samples, uint32_t trajectory_id);
+  /// A measured pose of the robot at 'stamp_ns'.
+  void on_pose(const Pose2& pose, int64_t stamp_ns);
+  /// A position of the target (follow mode) at 'stamp_ns'.
+  void on_target(Vec2 position, int64_t stamp_ns);
+  /// The robot's safety inputs; any set stops the follower.
+  void on_safety(bool bumper, bool cliff, bool wheel_drop);
+  /// Stops with 'reason' (e.g. the component is deactivated).
+  void stop(const std::string& reason);
+
+  /// The command to send at 'now_ns'.
+  Twist tick(int64_t now_ns);
+
+  FollowerState state() const noexcept { return state_; }
+  const std::string& reason() const noexcept { return reason_; }
+  uint32_t trajectory_id() const noexcept { return trajectory_id_; }
+  double progress_m() const noexcept { return progress_m_; }
+  /// Distance from the newest pose to the trajectory's end (or, following, to the target).
+  double goal_distance_m() const noexcept { return goal_distance_m_; }
+  /// Increments on every change of state or reason.
+  uint64_t changes() const noexcept { return changes_; }
+  /// "follow" in follow mode, else the controller's name.
+  std::string controller_name() const;
+  /// The controller's and the follower's parameters.
+  Settings settings() const;
+  const FollowerSettings& config() const noexcept { return settings_; }
+  /// The pose the last tick controlled from (predicted or measured).
+  const Pose2& control_pose() const noexcept { return control_pose_; }
+
+ private:
+  void set_state(FollowerState s, std::string reason);
+  Twist zero(int64_t now_ns);
+  Twist path_tick(int64_t now_ns, double dt_s);
+  Twist follow_tick(int64_t now_ns, double dt_s);
+  /// The turn in place before a trajectory, while one is needed; nullopt once aligned.
+  std::optional<Twist> align_tick(double dt_s);
+  bool goal_reached(int64_t now_ns) const;
+  /// How far ahead the pose is predicted: latency plus wheel lag.
+  int64_t horizon_ns() const;
+
+  FollowerSettings settings_;
+  std::unique_ptr<Controller> controller_;
+  std::optional<TrajectoryRef> ref_;
+  CommandLimiter limiter_;
+  MotionPredictor predictor_;
+  TargetEstimator target_;
+
+  FollowerState state_ = FollowerState::kIdle;
+  std::string reason_;
+  uint64_t changes_ = 0;
+  uint32_t trajectory_id_ = 0;
+  bool started_ = false;       ///< the controller has started on the current trajectory
+  bool aligning_ = false;      ///< turning in place to the path's first heading
+  bool stopping_ = false;      ///< ramping down at the goal
+  std::string finish_reason_;  ///< why FINISHED ("goal not reached"), empty at the goal
+  bool safety_ = false;        ///< a safety input is set
+  std::optional<Pose2> pose_;
+  int64_t pose_ns_ = 0;
+  int64_t last_tick_ns_ = -1;
+  int64_t stale_since_ns_ = -1;
+  double at_end_s_ = 0.0;
+  double progress_m_ = 0.0;
+  double goal_distance_m_ = 0.0;
+  Pose2 control_pose_;
+};
+
+}  // namespace airpath::control
+
+#endif  // AIRPATH_CONTROL__FOLLOWER_CORE_HPP_

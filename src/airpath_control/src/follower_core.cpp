@@ -1,0 +1,292 @@
+// Copyright 2026 airpath developers. Apache-2.0.
+#include "airpath_control/follower_core.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <utility>
+
+namespace airpath::control {
+
+const char* to_string(FollowerState s) noexcept {
+  switch (s) {
+    case FollowerState::kIdle: return "IDLE";
+    case FollowerState::kFollowing: return "FOLLOWING";
+    case FollowerState::kFinished: return "FINISHED";
+    case FollowerState::kStopped: return "STOPPED";
+  }
+  return "?";
+}
+
+void FollowerSettings::validate() const {
+  (void)make_controller(controller, params, limits);  // throws for an unknown name
+  const auto positive = [](double x, const char* name) {
+    if (!std::isfinite(x) || x <= 0.0) {
+      throw std::invalid_argument(std::string(name) + " must be a positive number");
+    }
+  };
+  const auto non_negative = [](double x, const char* name) {
+    if (!std::isfinite(x) || x < 0.0) {
+      throw std::invalid_argument(std::string(name) + " must be zero or positive");
+    }
+  };
+  positive(rate_hz, "rate_hz");
+  non_negative(actuator.latency_s, "latency_s");
+  non_negative(actuator.lag_s, "wheel_lag_s");
+  positive(actuator.step_s, "prediction step");
+  positive(pose_timeout_s, "pose_timeout_s");
+  positive(pose_lost_s, "pose_lost_s");
+  positive(goal_tolerance_m, "goal_tolerance_m");
+  positive(goal_timeout_s, "goal_timeout_s");
+  non_negative(align_heading_rad, "align_heading_rad");
+  positive(align_w_max_rad_s, "align_w_max_rad_s");
+  limits.validate();
+  params.validate();
+  follow.validate();
+}
+
+FollowerCore::FollowerCore(FollowerSettings settings)
+: settings_((settings.validate(), std::move(settings))),
+  limiter_(settings_.limits),
+  predictor_(settings_.actuator, 1.0) {}
+
+std::string FollowerCore::controller_name() const {
+  return settings_.follow_mode ? "follow" : settings_.controller;
+}
+
+Settings FollowerCore::settings() const {
+  const FollowerSettings& s = settings_;
+  Settings out{{"controller", controller_name()},
+               {"rate_hz", number_text(s.rate_hz)},
+               {"predict", s.predict ? "true" : "false"},
+               {"latency_s", number_text(s.actuator.latency_s)},
+               {"wheel_lag_s", number_text(s.actuator.lag_s)},
+               {"pose_timeout_s", number_text(s.pose_timeout_s)},
+               {"goal_tolerance_m", number_text(s.goal_tolerance_m)},
+               {"align_heading_rad", number_text(s.align_heading_rad)},
+               {"v_max_m_s", number_text(s.limits.v_max_m_s)},
+               {"w_max_rad_s", number_text(s.limits.w_max_rad_s)},
+               {"a_accel_m_s2", number_text(s.limits.accel.linear_accel_m_s2)},
+               {"a_decel_m_s2", number_text(s.limits.accel.linear_decel_m_s2)},
+               {"alpha_accel_rad_s2", number_text(s.limits.accel.angular_accel_rad_s2)},
+               {"alpha_decel_rad_s2", number_text(s.limits.accel.angular_decel_rad_s2)}};
+  const Settings law = s.follow_mode
+    ? s.follow.settings() : make_controller(s.controller, s.params, s.limits)->settings();
+  out.insert(out.end(), law.begin(), law.end());
+  return out;
+}
+
+void FollowerCore::set_state(FollowerState s, std::string reason) {
+  if (s != state_ || reason != reason_) {
+    state_ = s;
+    reason_ = std::move(reason);
+    ++changes_;
+  }
+}
+
+void FollowerCore::set_trajectory(std::vector<TrajectorySample> samples,
+                                  uint32_t trajectory_id) {
+  if (settings_.follow_mode) {
+    return;  // follow mode drives after the target only
+  }
+  TrajectoryRef ref(std::move(samples));  // throws before anything changes
+  auto controller = make_controller(settings_.controller, settings_.params, settings_.limits);
+  ref_.emplace(std::move(ref));
+  controller_ = std::move(controller);
+  trajectory_id_ = trajectory_id;
+  started_ = false;
+  aligning_ = false;
+  stopping_ = false;
+  finish_reason_.clear();
+  at_end_s_ = 0.0;
+  progress_m_ = 0.0;
+  stale_since_ns_ = -1;
+  if (safety_) {
+    return;  // stays STOPPED while the bumper, cliff or wheel-drop input is set
+  }
+  ++changes_;  // a new trajectory is a change even if the state stays FOLLOWING
+  set_state(FollowerState::kFollowing, "");
+}
+
+void FollowerCore::on_pose(const Pose2& pose, int64_t stamp_ns) {
+  if (!std::isfinite(pose.x_m) || !std::isfinite(pose.y_m) || !std::isfinite(pose.yaw_rad)) {
+    return;
+  }
+  if (pose_ && stamp_ns < pose_ns_) {
+    return;  // older than what we have
+  }
+  pose_ = pose;
+  pose_ns_ = stamp_ns;
+}
+
+void FollowerCore::on_target(Vec2 position, int64_t stamp_ns) {
+  target_.add(position, stamp_ns);
+}
+
+void FollowerCore::on_safety(bool bumper, bool cliff, bool wheel_drop) {
+  safety_ = bumper || cliff || wheel_drop;
+  if (!safety_) {
+    return;
+  }
+  std::string reason;
+  for (const auto& [set, name] : {std::pair{bumper, "bumper"}, std::pair{cliff, "cliff"},
+                                  std::pair{wheel_drop, "wheel drop"}}) {
+    if (set) {
+      reason += reason.empty() ? name : std::string(", ") + name;
+    }
+  }
+  limiter_.reset();
+  set_state(FollowerState::kStopped, reason);
+}
+
+void FollowerCore::stop(const std::string& reason) {
+  limiter_.reset();
+  set_state(FollowerState::kStopped, reason);
+}
+
+Twist FollowerCore::zero(int64_t now_ns) {
+  limiter_.reset();
+  predictor_.record(now_ns, {});
+  return {};
+}
+
+Twist FollowerCore::tick(int64_t now_ns) {
+  const double period_s = 1.0 / settings_.rate_hz;
+  const double dt_s = last_tick_ns_ < 0
+    ? period_s
+    : std::clamp(static_cast<double>(now_ns - last_tick_ns_) * 1e-9, 0.0, 5.0 * period_s);
+  last_tick_ns_ = now_ns;
+  const bool has_work = settings_.follow_mode ? target_.newest_ns().has_value() : ref_.has_value();
+  if (state_ == FollowerState::kStopped || state_ == FollowerState::kFinished || !has_work) {
+    return zero(now_ns);
+  }
+  const int64_t timeout_ns = static_cast<int64_t>(settings_.pose_timeout_s * 1e9);
+  if (pose_ && !settings_.follow_mode) {
+    goal_distance_m_ = std::hypot(ref_->goal().x_m - pose_->x_m, ref_->goal().y_m - pose_->y_m);
+  }
+  if (!pose_ || now_ns - pose_ns_ > timeout_ns) {
+    if (stale_since_ns_ < 0) {
+      stale_since_ns_ = now_ns;
+    }
+    if (now_ns - stale_since_ns_ > static_cast<int64_t>(settings_.pose_lost_s * 1e9)) {
+      set_state(FollowerState::kStopped, "pose lost");
+    } else {
+      set_state(FollowerState::kIdle, pose_ ? "stale pose" : "no pose");
+    }
+    return zero(now_ns);
+  }
+  stale_since_ns_ = -1;
+  if (settings_.follow_mode) {
+    return follow_tick(now_ns, dt_s);
+  }
+  return path_tick(now_ns, dt_s);
+}
+
+int64_t FollowerCore::horizon_ns() const {
+  // A first-order lag delays a ramp by its time constant: the command sent now shows in the
+  // motion about latency + lag later.
+  return static_cast<int64_t>((settings_.actuator.latency_s + settings_.actuator.lag_s) * 1e9);
+}
+
+bool FollowerCore::goal_reached(int64_t now_ns) const {
+  const Pose2 rest = predictor_.stopping_pose(*pose_, pose_ns_, now_ns);
+  const TrajectorySample& g = ref_->goal();
+  const double dx = rest.x_m - g.x_m;
+  const double dy = rest.y_m - g.y_m;
+  const double d = std::hypot(dx, dy);
+  // Past the goal's normal: stopping later only moves away (unless far to the side of it).
+  const bool passed = dx * std::cos(g.yaw_rad) + dy * std::sin(g.yaw_rad) >= 0.0 &&
+                      d <= 2.0 * settings_.goal_tolerance_m;
+  return passed || d <= settings_.goal_tolerance_m;
+}
+
+std::optional<Twist> FollowerCore::align_tick(double dt_s) {
+  // Done within 0.3 deg (1.5 mm off the curve 0.3 m on) and nearly at rest.
+  constexpr double kDoneRad = 0.005;
+  constexpr double kRestRadS = 0.05;
+  constexpr double kGain1S = 3.0;
+  const double error = wrap_angle(ref_->samples().front().yaw_rad - control_pose_.yaw_rad);
+  if (!aligning_) {
+    // The seed's law is kept as it was: it never turned first.
+    if (settings_.align_heading_rad <= 0.0 || !controller_->uses_prediction() ||
+        std::abs(error) <= settings_.align_heading_rad) {
+      return std::nullopt;
+    }
+    aligning_ = true;
+  }
+  if (std::abs(error) < kDoneRad && std::abs(limiter_.current().w_rad_s) < kRestRadS) {
+    aligning_ = false;
+    return std::nullopt;
+  }
+  // Proportional on the predicted heading, never faster than braking at half the firmware's
+  // yaw deceleration can stop within the remaining angle.
+  const double alpha = 0.5 * settings_.limits.accel.angular_decel_rad_s2;
+  const double w = std::min({settings_.align_w_max_rad_s, kGain1S * std::abs(error),
+                             std::sqrt(2.0 * alpha * std::abs(error))});
+  return limiter_.step({0.0, std::copysign(w, error)}, dt_s);
+}
+
+Twist FollowerCore::path_tick(int64_t now_ns, double dt_s) {
+  set_state(FollowerState::kFollowing, "");
+  const bool predict = settings_.predict && controller_->uses_prediction();
+  const int64_t latency_ns = horizon_ns();
+  control_pose_ = predict ? predictor_.predict(*pose_, pose_ns_, now_ns + latency_ns) : *pose_;
+  if (!started_) {
+    if (const std::optional<Twist> turn = align_tick(dt_s)) {
+      predictor_.record(now_ns, *turn);
+      return *turn;
+    }
+    controller_->start(*ref_);
+    started_ = true;
+  }
+  Twist cmd;
+  if (stopping_) {
+    cmd = limiter_.step({}, dt_s);
+  } else {
+    ControlInput in;
+    in.dt_s = dt_s;
+    in.pose = *pose_;
+    in.predicted = control_pose_;
+    in.last_command = limiter_.current();
+    in.at_rest = predictor_.at_rest(now_ns);
+    const ControlOutput out = controller_->update(in);
+    progress_m_ = out.progress_m;
+    if (out.at_end) {
+      at_end_s_ += dt_s;
+      if (goal_reached(now_ns)) {
+        stopping_ = true;
+      } else if (at_end_s_ > settings_.goal_timeout_s) {
+        stopping_ = true;
+        finish_reason_ = "goal not reached";
+      }
+    }
+    cmd = limiter_.step(stopping_ ? Twist{} : out.command, dt_s);
+  }
+  predictor_.record(now_ns, cmd);
+  if (stopping_ && cmd == Twist{}) {
+    progress_m_ = ref_->length_m();
+    set_state(FollowerState::kFinished, finish_reason_);
+  }
+  return cmd;
+}
+
+Twist FollowerCore::follow_tick(int64_t now_ns, double dt_s) {
+  const int64_t timeout_ns = static_cast<int64_t>(settings_.pose_timeout_s * 1e9);
+  const int64_t latency_ns = settings_.predict ? horizon_ns() : 0;
+  if (now_ns - *target_.newest_ns() > timeout_ns) {
+    set_state(FollowerState::kIdle, "stale target");
+    return zero(now_ns);
+  }
+  set_state(FollowerState::kFollowing, "");
+  control_pose_ = settings_.predict
+    ? predictor_.predict(*pose_, pose_ns_, now_ns + latency_ns) : *pose_;
+  const auto now_est = target_.at(now_ns);
+  const auto est = target_.at(now_ns + latency_ns);
+  goal_distance_m_ = std::hypot(now_est->position.x - pose_->x_m, now_est->position.y - pose_->y_m);
+  const Twist want = follow_command(control_pose_, est->position, est->velocity, settings_.follow);
+  const Twist cmd = limiter_.step(want, dt_s);
+  predictor_.record(now_ns, cmd);
+  return cmd;
+}
+
+}  // namespace airpath::control

@@ -1,0 +1,194 @@
+// Copyright 2026 airpath developers. Apache-2.0.
+// Each controller in the closed loop with the simulated Kobuki (0.1 s dead time, wheel lag,
+// firmware limits, BaseControl quantisation) and mocap-like poses, on simulated time.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <string>
+#include <tuple>
+#include <vector>
+
+#include "airpath_control/sim_loop.hpp"
+
+using airpath::control::FollowerSettings;
+using airpath::control::FollowerState;
+using airpath::control::TrajectorySample;
+using airpath::control::Twist;
+using airpath::control::Vec2;
+namespace sim = airpath::control::sim;
+
+namespace {
+
+airpath::planning::TrajectoryLimits limits() {
+  airpath::planning::TrajectoryLimits l;
+  l.v_max_m_s = 0.3;  // as tools/bench_tracking
+  return l;
+}
+
+std::vector<TrajectorySample> path(const std::string& name) {
+  std::vector<Vec2> pts;
+  const double pi = std::numbers::pi;
+  if (name == "straight") {
+    for (int i = 0; i <= 10; ++i) {
+      pts.push_back({0.1 * i, 0.0});
+    }
+  } else if (name == "circle") {  // radius 0.5 m, once around
+    for (int i = 0; i <= 32; ++i) {
+      const double a = 2.0 * pi * i / 32.0 - pi / 2.0;
+      pts.push_back({0.5 * std::cos(a), 0.5 + 0.5 * std::sin(a)});
+    }
+  } else {  // S: y = 0.2 sin(pi x), 2 m, min radius 1 / (0.2 pi^2) = 0.5 m
+    for (int i = 0; i <= 20; ++i) {
+      pts.push_back({0.1 * i, 0.2 * std::sin(pi * 0.1 * i)});
+    }
+  }
+  return sim::make_trajectory(pts, limits());
+}
+
+// Every command obeys the speed limits, and changes no faster than the acceleration limits
+// (growing |x|) or the braking limits (shrinking |x| or changing sign), as the firmware's.
+void expect_within_limits(const std::vector<sim::TickRecord>& ticks) {
+  Twist prev;
+  double prev_t = ticks.empty() ? 0.0 : ticks.front().t_s - 0.02;
+  for (const auto& r : ticks) {
+    const Twist& c = r.command;
+    const double dt = r.t_s - prev_t;
+    ASSERT_LE(std::abs(c.v_m_s), 0.7 + 1e-9) << "t " << r.t_s;
+    ASSERT_LE(std::abs(c.w_rad_s), std::numbers::pi + 1e-9) << "t " << r.t_s;
+    ASSERT_LE(std::abs(c.v_m_s) + 0.115 * std::abs(c.w_rad_s), 0.7 + 1e-9) << "t " << r.t_s;
+    const auto check = [&](double now, double before, double acc, double dec, const char* what) {
+      const bool growing = std::abs(now) > std::abs(before) && now * before >= 0.0;
+      EXPECT_LE(std::abs(now - before), (growing ? acc : dec) * dt + 1e-9)
+        << what << " at t " << r.t_s << ": " << before << " -> " << now;
+    };
+    check(c.v_m_s, prev.v_m_s, 0.5, 0.6, "v");
+    check(c.w_rad_s, prev.w_rad_s, 3.5, 4.2, "w");
+    prev = c;
+    prev_t = r.t_s;
+  }
+}
+
+class ClosedLoop : public ::testing::TestWithParam<std::tuple<std::string, std::string>> {};
+
+}  // namespace
+
+TEST_P(ClosedLoop, ends_at_the_goal_within_5_mm_and_never_exceeds_a_limit) {
+  const auto& [controller, name] = GetParam();
+  FollowerSettings fs;
+  fs.controller = controller;
+  const auto traj = path(name);
+  const sim::PathRun run = sim::run_path(fs, sim::LoopSettings{}, traj, 120.0);
+  EXPECT_EQ(run.state, FollowerState::kFinished) << run.reason;
+  EXPECT_EQ(run.reason, "");
+  EXPECT_LE(run.goal_error_m, 0.005);
+  expect_within_limits(run.ticks);
+  EXPECT_EQ(run.ticks.back().command, Twist{});
+  if (controller != "seed_arc") {
+    // The 50 Hz laws stay within 2 mm of the curve (tools/bench_tracking measures < 1 mm).
+    EXPECT_LT(run.deviation.max_m, 0.002) << "RMS " << run.deviation.rms_m;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+  ControllersAndPaths, ClosedLoop,
+  ::testing::Combine(::testing::Values("seed_arc", "pure_pursuit", "tracking"),
+                     ::testing::Values("straight", "circle", "s")),
+  [](const auto& info) { return std::get<0>(info.param) + "_" + std::get<1>(info.param); });
+
+TEST(ClosedLoopFaults, stale_pose_gives_zero_commands_within_the_configured_time) {
+  FollowerSettings fs;
+  fs.controller = "tracking";
+  fs.pose_timeout_s = 0.15;
+  sim::LoopSettings loop;
+  const auto traj = path("circle");
+  sim::ClosedLoop cl(fs, loop);
+  cl.run_until(0.2);
+  cl.follower().set_trajectory(traj, 1);
+  cl.run_until(2.0);
+  ASSERT_GT(cl.truth().v_m_s, 0.1);
+  cl.set_pose_feed(false);  // mocap keeps running, but nothing reaches the follower
+  const double off_s = cl.now_s();
+  const size_t from = cl.ticks().size();
+  cl.run_until(off_s + 1.0);  // not yet 'pose lost' (pose_lost_s 1 s after the timeout)
+  double first_zero = -1.0;
+  for (size_t i = from; i < cl.ticks().size(); ++i) {
+    const auto& r = cl.ticks()[i];
+    if (first_zero < 0.0 && r.command == Twist{}) {
+      first_zero = r.t_s;
+    }
+    if (first_zero >= 0.0) {
+      EXPECT_EQ(r.command, Twist{}) << "t " << r.t_s;
+    }
+  }
+  ASSERT_GE(first_zero, 0.0);
+  // The newest pose was delivered at most 4 ms + one mocap period before 'off_s'; zero at the
+  // first tick after 0.15 s from its stamp.
+  EXPECT_LE(first_zero - off_s, 0.15 + 0.02 + 1e-9);
+  EXPECT_EQ(cl.follower().state(), FollowerState::kIdle);
+  EXPECT_EQ(cl.follower().reason(), "stale pose");
+  EXPECT_NEAR(cl.truth().v_m_s, 0.0, 1e-3);  // the base braked to rest (the lag tail left)
+  cl.set_pose_feed(true);
+  cl.run_until(cl.now_s() + 0.1);
+  EXPECT_EQ(cl.follower().state(), FollowerState::kFollowing);
+}
+
+TEST(ClosedLoopFaults, bumper_stops_the_follower_and_the_robot) {
+  FollowerSettings fs;
+  const auto traj = path("straight");
+  sim::ClosedLoop cl(fs, sim::LoopSettings{});
+  cl.run_until(0.2);
+  cl.follower().set_trajectory(traj, 1);
+  cl.run_until(1.5);
+  ASSERT_GT(cl.truth().v_m_s, 0.1);
+  cl.robot().set_bumper(0x02);
+  const double hit_s = cl.now_s();
+  cl.run_until(hit_s + 0.05);  // the next feedback packet carries it (50 Hz)
+  EXPECT_EQ(cl.follower().state(), FollowerState::kStopped);
+  EXPECT_EQ(cl.follower().reason(), "bumper");
+  EXPECT_EQ(cl.ticks().back().command, Twist{});
+  cl.run_until(hit_s + 1.5);
+  EXPECT_NEAR(cl.truth().v_m_s, 0.0, 1e-6);
+  for (const auto& r : cl.ticks()) {
+    if (r.t_s > hit_s + 0.05) {
+      EXPECT_EQ(r.command, Twist{});
+    }
+  }
+}
+
+TEST(ClosedLoopFusion, poses_through_the_pose_filter_keep_the_path_within_2_mm) {
+  sim::LoopSettings loop;
+  loop.fusion = true;  // mocap + the driver's odometry, as pose_fusion does
+  for (const char* controller : {"pure_pursuit", "tracking"}) {
+    FollowerSettings fs;
+    fs.controller = controller;
+    const sim::PathRun run = sim::run_path(fs, loop, path("s"), 120.0);
+    EXPECT_EQ(run.state, FollowerState::kFinished) << controller;
+    EXPECT_LE(run.goal_error_m, 0.005) << controller;
+    EXPECT_LT(run.deviation.max_m, 0.002) << controller;
+  }
+}
+
+TEST(ClosedLoopStart, a_robot_pointing_away_from_the_path_turns_first_and_stays_on_the_curve) {
+  // The planner anchors a drawing at the robot, but the stroke's first direction is the
+  // person's: here the path leaves along +x while the robot faces 60 deg to the left of it.
+  sim::LoopSettings loop;
+  loop.start_yaw_offset_rad = std::numbers::pi / 3.0;
+  const auto traj = path("s");
+  for (const char* controller : {"pure_pursuit", "tracking"}) {
+    FollowerSettings fs;
+    fs.controller = controller;
+    const sim::PathRun aligned = sim::run_path(fs, loop, traj, 120.0);
+    EXPECT_EQ(aligned.state, FollowerState::kFinished) << controller << ": " << aligned.reason;
+    EXPECT_LE(aligned.goal_error_m, 0.005) << controller;
+    EXPECT_LT(aligned.deviation.max_m, 0.002) << controller;
+    expect_within_limits(aligned.ticks);
+    // Without the turn the same start cuts a loop into the curve: centimetres off it.
+    fs.align_heading_rad = 0.0;
+    const sim::PathRun cut = sim::run_path(fs, loop, traj, 120.0);
+    EXPECT_GT(cut.deviation.max_m, 5.0 * aligned.deviation.max_m) << controller;
+    std::printf("%s, 60 deg off at the start: max %.3f mm turning first, %.3f mm without\n",
+                controller, 1e3 * aligned.deviation.max_m, 1e3 * cut.deviation.max_m);
+  }
+}

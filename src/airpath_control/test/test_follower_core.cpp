@@ -1,0 +1,189 @@
+// Copyright 2026 airpath developers. Apache-2.0.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "airpath_control/follower_core.hpp"
+#include "airpath_control/sim_loop.hpp"
+
+using airpath::control::FollowerCore;
+using airpath::control::FollowerSettings;
+using airpath::control::FollowerState;
+using airpath::control::Pose2;
+using airpath::control::TrajectorySample;
+using airpath::control::Twist;
+using airpath::control::Vec2;
+
+namespace {
+
+constexpr int64_t kTick = 20'000'000;  // 50 Hz
+
+std::vector<TrajectorySample> straight() {
+  std::vector<Vec2> pts;
+  for (int i = 0; i <= 10; ++i) {
+    pts.push_back({0.1 * i, 0.0});
+  }
+  airpath::planning::TrajectoryLimits l;
+  l.v_max_m_s = 0.3;
+  return airpath::control::sim::make_trajectory(pts, l);
+}
+
+// The follower ticked at 50 Hz on synthetic time, with a pose at every tick while 'poses'.
+struct Rig {
+  FollowerCore core;
+  int64_t now = 0;
+  bool poses = true;
+  explicit Rig(FollowerSettings s = {}) : core(std::move(s)) {}
+  Twist tick() {
+    now += kTick;
+    if (poses) {
+      core.on_pose({0.0, 0.0, 0.0}, now - 4'000'000);  // 4 ms old, like mocap
+    }
+    return core.tick(now);
+  }
+};
+
+}  // namespace
+
+TEST(FollowerCore, idle_and_zero_without_a_trajectory) {
+  Rig rig;
+  for (int i = 0; i < 10; ++i) {
+    EXPECT_EQ(rig.tick(), Twist{});
+  }
+  EXPECT_EQ(rig.core.state(), FollowerState::kIdle);
+  EXPECT_EQ(rig.core.changes(), 0u);
+}
+
+TEST(FollowerCore, follows_a_new_trajectory_within_the_limits) {
+  Rig rig;
+  rig.tick();
+  rig.core.set_trajectory(straight(), 7);
+  EXPECT_EQ(rig.core.state(), FollowerState::kFollowing);
+  EXPECT_EQ(rig.core.trajectory_id(), 7u);
+  Twist last;
+  for (int i = 0; i < 20; ++i) {
+    const Twist t = rig.tick();
+    EXPECT_LE(t.v_m_s - last.v_m_s, 0.5 * 0.02 + 1e-12);  // +0.5 m/s^2
+    last = t;
+  }
+  EXPECT_GT(last.v_m_s, 0.05);
+}
+
+TEST(FollowerCore, stale_pose_zeroes_the_command_within_the_timeout_and_resumes) {
+  FollowerSettings s;
+  s.pose_timeout_s = 0.2;
+  Rig rig(s);
+  rig.core.set_trajectory(straight(), 1);
+  for (int i = 0; i < 25; ++i) {
+    rig.tick();
+  }
+  ASSERT_GT(rig.core.tick(rig.now).v_m_s, 0.0);
+  rig.poses = false;
+  const int64_t last_pose = rig.now - 4'000'000;
+  int64_t first_zero = -1;
+  for (int i = 0; i < 20; ++i) {
+    const Twist t = rig.tick();
+    if (t == Twist{} && first_zero < 0) {
+      first_zero = rig.now;
+    }
+    if (first_zero >= 0) {
+      EXPECT_EQ(t, Twist{}) << "moved again at tick " << i;
+    }
+  }
+  ASSERT_GE(first_zero, 0);
+  // The first tick at which the newest pose is older than 0.2 s: within one tick of it.
+  EXPECT_GT(first_zero - last_pose, 200'000'000);
+  EXPECT_LE(first_zero - last_pose, 200'000'000 + kTick);
+  EXPECT_EQ(rig.core.state(), FollowerState::kIdle);
+  EXPECT_EQ(rig.core.reason(), "stale pose");
+  rig.poses = true;
+  rig.tick();
+  EXPECT_EQ(rig.core.state(), FollowerState::kFollowing);
+}
+
+TEST(FollowerCore, pose_lost_for_longer_stops_until_a_new_trajectory) {
+  FollowerSettings s;
+  s.pose_timeout_s = 0.2;
+  s.pose_lost_s = 1.0;
+  Rig rig(s);
+  rig.core.set_trajectory(straight(), 1);
+  rig.tick();
+  rig.poses = false;
+  for (int i = 0; i < 70; ++i) {  // 1.4 s: 0.2 s to stale, 1 s more to lost
+    rig.tick();
+  }
+  EXPECT_EQ(rig.core.state(), FollowerState::kStopped);
+  EXPECT_EQ(rig.core.reason(), "pose lost");
+  rig.poses = true;
+  EXPECT_EQ(rig.tick(), Twist{});
+  EXPECT_EQ(rig.core.state(), FollowerState::kStopped);
+  rig.core.set_trajectory(straight(), 2);
+  rig.tick();
+  EXPECT_EQ(rig.core.state(), FollowerState::kFollowing);
+}
+
+TEST(FollowerCore, bumper_stops_at_once_with_the_reason_and_blocks_new_trajectories) {
+  Rig rig;
+  rig.core.set_trajectory(straight(), 1);
+  for (int i = 0; i < 30; ++i) {
+    rig.tick();
+  }
+  rig.core.on_safety(true, false, true);
+  EXPECT_EQ(rig.core.state(), FollowerState::kStopped);
+  EXPECT_EQ(rig.core.reason(), "bumper, wheel drop");
+  EXPECT_EQ(rig.tick(), Twist{});
+  rig.core.set_trajectory(straight(), 2);  // still pressed: stays stopped
+  EXPECT_EQ(rig.tick(), Twist{});
+  EXPECT_EQ(rig.core.state(), FollowerState::kStopped);
+  rig.core.on_safety(false, false, false);
+  EXPECT_EQ(rig.tick(), Twist{});  // released: still stopped until the next trajectory
+  rig.core.set_trajectory(straight(), 3);
+  rig.tick();
+  EXPECT_EQ(rig.core.state(), FollowerState::kFollowing);
+  EXPECT_EQ(rig.core.trajectory_id(), 3u);
+}
+
+TEST(FollowerCore, a_bad_trajectory_is_refused_and_the_old_one_kept) {
+  Rig rig;
+  rig.core.set_trajectory(straight(), 1);
+  auto bad = straight();
+  bad.resize(1);
+  EXPECT_THROW(rig.core.set_trajectory(bad, 2), std::invalid_argument);
+  EXPECT_EQ(rig.core.trajectory_id(), 1u);
+  EXPECT_EQ(rig.core.state(), FollowerState::kFollowing);
+}
+
+TEST(FollowerCore, settings_list_the_controller_and_its_parameters) {
+  FollowerSettings s;
+  s.controller = "pure_pursuit";
+  const FollowerCore core(s);
+  const auto kv = core.settings();
+  auto value = [&](const std::string& k) {
+    for (const auto& [key, v] : kv) {
+      if (key == k) {
+        return v;
+      }
+    }
+    return std::string("(missing)");
+  };
+  EXPECT_EQ(value("controller"), "pure_pursuit");
+  EXPECT_EQ(value("lookahead_m"), "0.04");
+  EXPECT_EQ(value("latency_s"), "0.1");
+  EXPECT_EQ(value("track_k_x_1_s"), "(missing)");
+}
+
+TEST(FollowerSettings, validate_names_the_bad_setting) {
+  FollowerSettings s;
+  s.controller = "mpc";
+  EXPECT_THROW(s.validate(), std::invalid_argument);
+  s = {};
+  s.pose_timeout_s = 0.0;
+  try {
+    s.validate();
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("pose_timeout_s"), std::string::npos);
+  }
+}

@@ -1,0 +1,255 @@
+// Copyright 2026 airpath developers. Apache-2.0.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "airpath_control/sim_loop.hpp"
+#include "airpath_core/host.hpp"
+
+using airpath::core::ComponentIndex;
+using airpath::core::ConfigError;
+using airpath::core::Executor;
+using airpath::core::Participant;
+using airpath::core::Reader;
+using airpath::core::Writer;
+
+namespace {
+
+constexpr const char* kType = "airpath_control::PathFollower";
+
+dds_domainid_t test_domain() { return static_cast<dds_domainid_t>(30 + getpid() % 150); }
+
+std::string validate_error(const std::string& yaml) {
+  try {
+    ComponentIndex().load(kType).validate(YAML::Load(yaml));
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+// Runs a host with one follower instance on a thread until the test ends.
+class FollowerHost {
+ public:
+  explicit FollowerHost(const std::string& params) {
+    airpath::core::ProcessSpec spec;
+    spec.name = "follower_test";
+    spec.domain_id = test_domain();
+    spec.instances.push_back({"follower", kType, YAML::Load(params), {}, {}, 1});
+    host_ = std::make_unique<airpath::core::Host>(spec, ComponentIndex());
+    thread_ = std::thread([this] { exit_code_ = host_->run(60.0); });
+  }
+  ~FollowerHost() {
+    host_->stop(0);
+    thread_.join();
+  }
+
+ private:
+  std::unique_ptr<airpath::core::Host> host_;
+  std::thread thread_;
+  std::atomic<int> exit_code_{-1};
+};
+
+}  // namespace
+
+TEST(LoadPathFollower, index_loads_the_type_and_describes_its_parameters) {
+  const ComponentIndex index;
+  const auto& f = index.load(kType);
+  EXPECT_EQ(f.type, kType);
+  EXPECT_NO_THROW(f.validate(YAML::Node()));
+  const auto params = f.describe();
+  ASSERT_EQ(params.size(), 41u);
+  EXPECT_EQ(params[0].name, "mode");
+  EXPECT_EQ(params[0].default_value, "path");
+  const auto c = std::find_if(params.begin(), params.end(),
+                              [](const auto& p) { return p.name == "controller"; });
+  ASSERT_NE(c, params.end());
+  EXPECT_EQ(c->default_value, "pure_pursuit");
+  const auto l = std::find_if(params.begin(), params.end(),
+                              [](const auto& p) { return p.name == "latency_s"; });
+  ASSERT_NE(l, params.end());
+  EXPECT_EQ(l->unit, "s");
+  EXPECT_EQ(l->default_value, "0.1");
+}
+
+// The documented defaults are the defaults, and every parameter is in the file.
+TEST(LoadPathFollower, param_file_lists_every_parameter_with_its_default) {
+  const YAML::Node file = YAML::LoadFile(AIRPATH_CONTROL_PARAMS);
+  const auto params = ComponentIndex().load(kType).describe();
+  EXPECT_EQ(file.size(), params.size());
+  for (const auto& p : params) {
+    ASSERT_TRUE(file[p.name]) << p.name << " missing";
+    if (p.type == "double") {
+      EXPECT_DOUBLE_EQ(file[p.name].as<double>(), std::stod(p.default_value)) << p.name;
+    } else {
+      EXPECT_EQ(file[p.name].as<std::string>(), p.default_value) << p.name;
+    }
+  }
+  EXPECT_NO_THROW(ComponentIndex().load(kType).validate(file));
+}
+
+TEST(LoadPathFollower, configuration_errors_name_the_parameter) {
+  EXPECT_NE(validate_error("{controller: mpc}").find("seed_arc, pure_pursuit or tracking"),
+            std::string::npos);
+  EXPECT_NE(validate_error("{mode: drive}").find("mode must be path or follow"),
+            std::string::npos);
+  EXPECT_NE(validate_error("{follow_source: radar}").find("follow_source"), std::string::npos);
+  EXPECT_NE(validate_error("{latency: 0.1}").find("unknown parameter 'latency'"),
+            std::string::npos);
+  EXPECT_NE(validate_error("{pose_timeout_s: 0}").find("pose_timeout_s"), std::string::npos);
+  EXPECT_NE(validate_error("{v_max_m_s: -1}").find("v_max_m_s"), std::string::npos);
+}
+
+// Pose and trajectory in: the follower reports FOLLOWING and drives; a bumper stops it with
+// the reason, and the command is zero.
+TEST(LoadPathFollower, follows_a_trajectory_and_stops_on_the_bumper) {
+  FollowerHost host("{}");
+  const Participant participant(test_domain());
+  const airpath::core::Clock clock;
+  Executor exec(participant, clock, 1);
+  auto& strand = exec.create_strand("test");
+  Writer<airpath::msg::Pose2D> pose_writer(participant, "robot/pose",
+                                           airpath::core::qos_profile("pose"), &clock);
+  Writer<airpath::msg::Trajectory> traj_writer(participant, "plan/trajectory",
+                                               airpath::core::qos_profile("latched"), &clock);
+  Writer<airpath::msg::RobotState> state_writer(participant, "robot/state",
+                                                airpath::core::qos_profile("state"), &clock);
+  std::vector<airpath::control::Vec2> pts;
+  for (int i = 0; i <= 10; ++i) {
+    pts.push_back({0.1 * i, 0.0});
+  }
+  const auto samples = airpath::control::sim::make_trajectory(pts, {});
+  std::vector<airpath::msg::TrajectoryPoint> points;
+  for (const auto& q : samples) {
+    points.push_back({q.s_m, q.t_s, q.x_m, q.y_m, q.yaw_rad, q.kappa_1_m, q.v_m_s, q.a_m_s2});
+  }
+  airpath::msg::Trajectory traj{};
+  traj.header.frame_id = const_cast<char*>("map");
+  traj.trajectory_id = 5;
+  traj.length_m = samples.back().s_m;
+  traj.duration_s = samples.back().t_s;
+  traj.points._buffer = points.data();
+  traj.points._length = traj.points._maximum = static_cast<uint32_t>(points.size());
+  traj.points._release = false;
+  traj_writer.write(traj);
+
+  struct Seen {
+    bool following = false;
+    bool stopped = false;
+    std::string reason;
+    std::string controller;
+    size_t settings = 0;
+    double max_v = 0.0;
+    double v_after_stop = -1.0;
+  } seen;
+  Reader<airpath::msg::FollowerStatus> status(
+    participant, "control/status", airpath::core::qos_profile("state"), exec, strand,
+    [&](const airpath::msg::FollowerStatus& s, const dds_sample_info_t&) {
+      if (s.state == airpath_msg_FOLLOWER_FOLLOWING && s.trajectory_id == 5) {
+        seen.following = true;
+        seen.controller = s.controller;
+        seen.settings = s.settings._length;
+      }
+      if (s.state == airpath_msg_FOLLOWER_STOPPED) {
+        seen.stopped = true;
+        seen.reason = s.reason;
+      }
+    });
+  int after_stop = 0;
+  Reader<airpath::msg::VelocityCommand> cmd(
+    participant, "control/cmd_vel", airpath::core::qos_profile("command"), exec, strand,
+    [&](const airpath::msg::VelocityCommand& c, const dds_sample_info_t&) {
+      if (!seen.stopped) {
+        seen.max_v = std::max(seen.max_v, c.v_m_s);
+      } else if (++after_stop == 3) {
+        seen.v_after_stop = c.v_m_s;  // a few commands after the STOPPED status
+        exec.stop();
+      }
+    });
+  int ticks = 0;
+  auto pose_timer = exec.add_timer(strand, 10'000'000, [&] {
+    airpath::msg::Pose2D p{};
+    p.header.stamp_ns = clock.now_ns();
+    p.header.frame_id = const_cast<char*>("map");
+    p.source = airpath_msg_POSE_SOURCE_MOCAP;
+    pose_writer.write(p);
+    if (seen.following && seen.max_v > 0.0 && ++ticks == 20) {
+      airpath::msg::RobotState s{};
+      s.header.stamp_ns = clock.now_ns();
+      s.header.frame_id = const_cast<char*>("base_link");
+      s.connected = true;
+      s.bumper = 0x02;
+      s.firmware_version = const_cast<char*>("1.2.0");
+      s.fault = const_cast<char*>("");
+      state_writer.write(s);
+    }
+  });
+  auto limit = exec.add_timer(strand, 30'000'000'000, [&] { exec.stop(); });
+  exec.set_active(strand, true);
+  exec.spin();
+  EXPECT_TRUE(seen.following);
+  EXPECT_EQ(seen.controller, "pure_pursuit");
+  EXPECT_GT(seen.settings, 10u);
+  EXPECT_GT(seen.max_v, 0.0);
+  EXPECT_TRUE(seen.stopped);
+  EXPECT_EQ(seen.reason, "bumper");
+  EXPECT_EQ(seen.v_after_stop, 0.0);
+}
+
+// Follow mode on target/point: a target 1 m ahead moving away; the follower drives after it.
+TEST(LoadPathFollower, follow_mode_drives_after_a_target_point) {
+  FollowerHost host("{mode: follow, follow_source: target, standoff_m: 0.5}");
+  const Participant participant(test_domain());
+  const airpath::core::Clock clock;
+  Executor exec(participant, clock, 1);
+  auto& strand = exec.create_strand("test");
+  Writer<airpath::msg::Pose2D> pose_writer(participant, "robot/pose",
+                                           airpath::core::qos_profile("pose"), &clock);
+  Writer<airpath::msg::TargetPoint> target_writer(participant, "target/point",
+                                                  airpath::core::qos_profile("sensor"), &clock);
+  bool following = false;
+  std::string controller;
+  Reader<airpath::msg::FollowerStatus> status(
+    participant, "control/status", airpath::core::qos_profile("state"), exec, strand,
+    [&](const airpath::msg::FollowerStatus& s, const dds_sample_info_t&) {
+      if (s.state == airpath_msg_FOLLOWER_FOLLOWING) {
+        following = true;
+        controller = s.controller;
+      }
+    });
+  double max_v = 0.0;
+  Reader<airpath::msg::VelocityCommand> cmd(
+    participant, "control/cmd_vel", airpath::core::qos_profile("command"), exec, strand,
+    [&](const airpath::msg::VelocityCommand& c, const dds_sample_info_t&) {
+      max_v = std::max(max_v, c.v_m_s);
+      if (following && max_v > 0.05) {
+        exec.stop();
+      }
+    });
+  const int64_t start_ns = clock.now_ns();
+  auto timer = exec.add_timer(strand, 10'000'000, [&] {
+    const int64_t now = clock.now_ns();
+    airpath::msg::Pose2D p{};
+    p.header.stamp_ns = now;
+    p.header.frame_id = const_cast<char*>("map");
+    pose_writer.write(p);
+    airpath::msg::TargetPoint t{};
+    t.header.stamp_ns = now;
+    t.header.frame_id = const_cast<char*>("map");
+    t.target_id = 1;
+    t.x_m = 1.0 + 0.2 * static_cast<double>(now - start_ns) * 1e-9;
+    target_writer.write(t);
+  });
+  auto limit = exec.add_timer(strand, 30'000'000'000, [&] { exec.stop(); });
+  exec.set_active(strand, true);
+  exec.spin();
+  EXPECT_TRUE(following);
+  EXPECT_EQ(controller, "follow");
+  EXPECT_GT(max_v, 0.05);
+}
