@@ -4,13 +4,32 @@ project(airpath_system_tests LANGUAGES CXX)
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo)
+endif()
+
+# tools/bench_chain: the mocap -> Kobuki command latency through the real components, and the
+# cost of the deploy/sim.yaml host.
+find_package(airpath_core REQUIRED)
+find_package(airpath_kobuki REQUIRED)
+find_package(airpath_mocap REQUIRED)
+find_package(airpath_planning REQUIRED)
+find_package(CLI11 REQUIRED)
+add_executable(bench_chain bench/bench_chain.cpp)
+target_link_libraries(bench_chain airpath_kobuki::airpath_kobuki airpath_mocap::airpath_mocap_core
+  airpath_planning::airpath_planning_core CLI11::CLI11)
+target_compile_options(bench_chain PRIVATE -Wall -Wextra -Wpedantic -Werror)
+set_target_properties(bench_chain PROPERTIES INSTALL_RPATH "$ORIGIN/../../lib"
+  INSTALL_RPATH_USE_LINK_PATH TRUE)
+install(TARGETS bench_chain RUNTIME DESTINATION lib/${PROJECT_NAME})
+
 include(CTest)
 if(BUILD_TESTING)
-  find_package(airpath_core REQUIRED)
   find_package(airpath_cli REQUIRED)
   find_package(GTest REQUIRED)
+  find_package(nlohmann_json REQUIRED)
   # Each test drives the installed `airpath` as a user would, on its own DDS domain.
-  foreach(name run_deploy topic_tools)
+  foreach(name run_deploy topic_tools sim_pipeline)
     add_executable(test_${name} test_${name}.cpp)
     target_link_libraries(test_${name} airpath_cli::airpath_cli GTest::gtest_main)
     target_compile_options(test_${name} PRIVATE -Wall -Wextra -Wpedantic -Werror)
@@ -18,7 +37,15 @@ if(BUILD_TESTING)
       AIRPATH_EXE="$<TARGET_FILE:airpath_cli::airpath>"
       AIRPATH_DEPLOY_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../deploy")
     add_test(NAME test_${name} COMMAND test_${name})
-    set_tests_properties(test_${name} PROPERTIES LABELS system TIMEOUT 300)
+    set_tests_properties(test_${name} PROPERTIES LABELS system TIMEOUT 900)
     airpath_test_environment(test_${name})
   endforeach()
+  target_link_libraries(test_sim_pipeline nlohmann_json::nlohmann_json)
+  # The end-to-end runs drive the robot for real time: ~1 min each on this machine.
+  set_tests_properties(test_sim_pipeline PROPERTIES LABELS "system;slow")
+  # Smoke run of the chain benchmark: it completes and prints its table (timing is not judged).
+  add_test(NAME bench_chain_smoke COMMAND bench_chain --seconds 3 --domain 96)
+  set_tests_properties(bench_chain_smoke PROPERTIES LABELS bench TIMEOUT 120
+    PASS_REGULAR_EXPRESSION "chain, excluding the wait for the tick +[0-9.]+ +[0-9.]+")
+  airpath_test_environment(bench_chain_smoke)
 endif()
