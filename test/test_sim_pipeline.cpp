@@ -3,15 +3,19 @@
 // synthetic camera frames to a finished run folder, with the real Kobuki protocol over a pty and
 // real NatNet packets on loopback.
 #include <nlohmann/json.hpp>
+#include <signal.h>
 
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include "system_fixture.hpp"
 
 using airpath::cli::CommandResult;
+using airpath::cli::Subprocess;
 using airpath::system_tests::SystemTest;
 
 namespace {
@@ -111,4 +115,36 @@ TEST_F(SystemTest, lab_deploy_without_hardware_names_each_device_and_keeps_retry
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.err.find("cannot open camera '/dev/video0'"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("cannot open serial device '/dev/kobuki'"), std::string::npos) << r.err;
+}
+
+TEST_F(SystemTest, follow_deploy_keeps_the_standoff_to_a_moving_leader) {
+  // deploy/follow_sim.yaml: the leader rigid body walks a 1 m circle at 0.15 m/s from 3 s on;
+  // the follower keeps 0.5 m. control/status reports the distance to the target once a second.
+  Subprocess deploy_run(airpath({"--domain", domain(), "run", deploy("follow_sim.yaml"),
+                                 "--duration", "40"}));
+  const CommandResult echo =
+    run({"--domain", domain(), "topic", "echo", "control/status", "--count", "20", "--wait", "20"},
+        60.0);
+  deploy_run.signal(SIGINT);
+  const CommandResult r = deploy_run.wait(30.0);
+  EXPECT_FALSE(r.timed_out) << r.err;
+  ASSERT_EQ(echo.exit_code, 0) << echo.err << "\n" << r.err;
+  std::vector<double> distances;
+  std::vector<std::string> states;
+  std::istringstream lines(echo.out);
+  for (std::string line; std::getline(lines, line);) {
+    if (const auto at = line.find("goal_distance_m: "); at != std::string::npos) {
+      distances.push_back(std::stod(line.substr(at + 17)));
+    }
+    if (const auto at = line.find("state: "); at != std::string::npos) {
+      states.push_back(line.substr(at + 7));
+    }
+  }
+  ASSERT_EQ(distances.size(), 20u) << echo.out;
+  ASSERT_EQ(states.size(), 20u) << echo.out;
+  // Settled after ~10 s (the leader starts at 3 s): following, within 2 cm of the stand-off.
+  for (size_t i = 10; i < distances.size(); ++i) {
+    EXPECT_EQ(states[i], "FOLLOWER_FOLLOWING") << "status " << i;
+    EXPECT_NEAR(distances[i], 0.5, 0.02) << "status " << i;
+  }
 }
