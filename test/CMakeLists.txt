@@ -42,7 +42,7 @@ if(BUILD_TESTING)
   endforeach()
   target_link_libraries(test_sim_pipeline nlohmann_json::nlohmann_json)
   # The end-to-end runs drive the robot for real time: ~1 min each on this machine.
-  set_tests_properties(test_sim_pipeline PROPERTIES LABELS "system;slow")
+  set_tests_properties(test_sim_pipeline PROPERTIES LABELS "system;slow" RUN_SERIAL TRUE)
   # Smoke run of the chain benchmark: it completes and prints its table (timing is not judged).
   add_test(NAME bench_chain_smoke COMMAND bench_chain --seconds 3 --domain 96)
   set_tests_properties(bench_chain_smoke PROPERTIES LABELS bench TIMEOUT 120

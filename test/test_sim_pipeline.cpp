@@ -46,7 +46,8 @@ void expect_finished_run(const CommandResult& r, const std::filesystem::path& ru
   const nlohmann::json report = read_report(run);
   std::printf("%s: rms %.3f mm, max %.3f mm, %.1f s, %s\n", run.filename().c_str(),
               report.at("rms_mm").get<double>(), report.at("max_mm").get<double>(),
-              report.at("duration_s").get<double>(), report.at("controller").get<std::string>().c_str());
+              report.at("duration_s").get<double>(),
+              report.at("controller").get<std::string>().c_str());
   EXPECT_TRUE(report.at("finished").get<bool>()) << report.dump(2);
   EXPECT_LT(report.at("rms_mm").get<double>(), kRmsBoundMm) << report.dump(2);
   EXPECT_GT(report.at("rms_mm").get<double>(), 0.0) << report.dump(2);  // a real measurement

@@ -78,7 +78,7 @@ struct Stamps {
     int64_t stamp_ns;
   };
   std::vector<Arrival> poses;                    ///< robot/pose samples in arrival order
-  std::vector<int64_t> ticks;                    ///< source timestamps of the commands
+  std::vector<int64_t> ticks;                    ///< tick start of each command (its stamp)
   std::vector<int64_t> command_arrivals_ns;      ///< when this process's reader got each
   std::vector<int64_t> base_control_ns;          ///< arrival of each BaseControl on the pty
 };
@@ -169,13 +169,14 @@ void make_trajectory(std::vector<planning::TrajectorySample>& samples, msg::Traj
     const double x = 4.0 * i / n;
     planning::PathSample s;
     s.x_m = x;
-    s.y_m = 0.25 * std::sin(2.0 * std::numbers::pi * x / 3.0);
-    const double dy = 0.25 * 2.0 * std::numbers::pi / 3.0 * std::cos(2.0 * std::numbers::pi * x / 3.0);
-    const double ddy =
-      -0.25 * std::pow(2.0 * std::numbers::pi / 3.0, 2) * std::sin(2.0 * std::numbers::pi * x / 3.0);
+    const double k = 2.0 * std::numbers::pi / 3.0;  // wave number, 1/m
+    s.y_m = 0.25 * std::sin(k * x);
+    const double dy = 0.25 * k * std::cos(k * x);
+    const double ddy = -0.25 * k * k * std::sin(k * x);
     s.yaw_rad = std::atan2(dy, 1.0);
     s.kappa_1_m = ddy / std::pow(1.0 + dy * dy, 1.5);
-    s.s_m = i == 0 ? 0.0 : path.back().s_m + std::hypot(x - path.back().x_m, s.y_m - path.back().y_m);
+    s.s_m = i == 0 ? 0.0
+                   : path.back().s_m + std::hypot(x - path.back().x_m, s.y_m - path.back().y_m);
     path.push_back(s);
   }
   samples = planning::time_parametrise(path, planning::TrajectoryLimits{});
@@ -266,10 +267,12 @@ LatencyResult run_latency(double seconds, dds_domainid_t domain, const std::stri
     });
   core::Reader<msg::VelocityCommand> command_reader(
     participant, "control/cmd_vel", core::qos_profile("command"), exec, strand,
-    [&](const msg::VelocityCommand&, const dds_sample_info_t& info) {
+    [&](const msg::VelocityCommand& c, const dds_sample_info_t&) {
+      // The follower stamps each command with the start of the tick that computed it, before
+      // it read the pose: the latency below includes the follower's own work.
       const int64_t now = clock.now_ns();
       std::lock_guard l(stamps.mutex);
-      stamps.ticks.push_back(info.source_timestamp);
+      stamps.ticks.push_back(c.header.stamp_ns);
       stamps.command_arrivals_ns.push_back(now);
     });
   exec.set_active(strand, true);
@@ -311,7 +314,8 @@ LatencyResult run_latency(double seconds, dds_domainid_t domain, const std::stri
   for (const auto& d : datagrams) {
     mocap::natnet::MessageId id{};
     uint16_t bytes = 0;
-    if (mocap::natnet::decode_header(d.bytes, id, bytes) || id != mocap::natnet::MessageId::kFrameOfData ||
+    if (mocap::natnet::decode_header(d.bytes, id, bytes) ||
+        id != mocap::natnet::MessageId::kFrameOfData ||
         d.bytes.size() < 8) {
       continue;
     }
@@ -463,8 +467,8 @@ int main(int argc, char** argv) {
               100.0 * static_cast<double>(r.late_5ms) / ticks);
   const double p99 = percentile(r.chain_ms, 0.99);
   const bool pass = r.chain_ms.size() >= 50 && p99 <= 1.0;
-  std::printf("target chain p99 <= 1 ms: %s (p99 %.3f ms over %zu samples)\n", pass ? "PASS" : "FAIL",
-              p99, r.chain_ms.size());
+  std::printf("target chain p99 <= 1 ms: %s (p99 %.3f ms over %zu samples)\n",
+              pass ? "PASS" : "FAIL", p99, r.chain_ms.size());
 
   if (!deploy.empty()) {
     const auto record = std::filesystem::temp_directory_path() /

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <stdexcept>
 #include <utility>
 
@@ -39,6 +40,16 @@ void FollowerSettings::validate() const {
   positive(goal_tolerance_m, "goal_tolerance_m");
   positive(goal_timeout_s, "goal_timeout_s");
   non_negative(align_heading_rad, "align_heading_rad");
+  if (rate_hz > 1000.0) {
+    throw std::invalid_argument("rate_hz must be at most 1000 Hz");
+  }
+  if (align_heading_rad > std::numbers::pi) {
+    throw std::invalid_argument("align_heading_rad must be at most pi (0: never turn first)");
+  }
+  // The predictor keeps about 1 s of commands (FollowerCore's constructor).
+  if (actuator.latency_s + actuator.lag_s > 0.8) {
+    throw std::invalid_argument("latency_s + wheel_lag_s must be at most 0.8 s");
+  }
   positive(align_w_max_rad_s, "align_w_max_rad_s");
   limits.validate();
   params.validate();
@@ -91,6 +102,9 @@ void FollowerCore::set_trajectory(std::vector<TrajectorySample> samples,
   }
   TrajectoryRef ref(std::move(samples));  // throws before anything changes
   auto controller = make_controller(settings_.controller, settings_.params, settings_.limits);
+  // Starting a law re-times or checks the trajectory; a trajectory it refuses must be refused
+  // here, not throw later from the tick. The real start comes after the turn in place.
+  make_controller(settings_.controller, settings_.params, settings_.limits)->start(ref);
   ref_.emplace(std::move(ref));
   controller_ = std::move(controller);
   trajectory_id_ = trajectory_id;
@@ -157,6 +171,11 @@ Twist FollowerCore::tick(int64_t now_ns) {
     : std::clamp(static_cast<double>(now_ns - last_tick_ns_) * 1e-9, 0.0, 5.0 * period_s);
   last_tick_ns_ = now_ns;
   const bool has_work = settings_.follow_mode ? target_.newest_ns().has_value() : ref_.has_value();
+  if (settings_.follow_mode && state_ == FollowerState::kStopped && !safety_) {
+    // Follow mode has no next trajectory to restart it: it goes on once the bumper, cliff and
+    // wheel-drop inputs are clear (the person walked on) and pose and target are fresh again.
+    set_state(FollowerState::kIdle, "resuming");
+  }
   if (state_ == FollowerState::kStopped || state_ == FollowerState::kFinished || !has_work) {
     return zero(now_ns);
   }
@@ -165,10 +184,14 @@ Twist FollowerCore::tick(int64_t now_ns) {
     goal_distance_m_ = std::hypot(ref_->goal().x_m - pose_->x_m, ref_->goal().y_m - pose_->y_m);
   }
   if (!pose_ || now_ns - pose_ns_ > timeout_ns) {
-    if (stale_since_ns_ < 0) {
+    // Before the first pose there is nothing to lose: wait (zero) for it, however long. Path
+    // mode: a lost pose stops the trajectory until the next one; follow mode goes on when
+    // poses return.
+    if (pose_ && stale_since_ns_ < 0) {
       stale_since_ns_ = now_ns;
     }
-    if (now_ns - stale_since_ns_ > static_cast<int64_t>(settings_.pose_lost_s * 1e9)) {
+    if (pose_ && !settings_.follow_mode &&
+        now_ns - stale_since_ns_ > static_cast<int64_t>(settings_.pose_lost_s * 1e9)) {
       set_state(FollowerState::kStopped, "pose lost");
     } else {
       set_state(FollowerState::kIdle, pose_ ? "stale pose" : "no pose");
@@ -194,9 +217,13 @@ bool FollowerCore::goal_reached(int64_t now_ns) const {
   const double dx = rest.x_m - g.x_m;
   const double dy = rest.y_m - g.y_m;
   const double d = std::hypot(dx, dy);
-  // Past the goal's normal: stopping later only moves away (unless far to the side of it).
-  const bool passed = dx * std::cos(g.yaw_rad) + dy * std::sin(g.yaw_rad) >= 0.0 &&
-                      d <= 2.0 * settings_.goal_tolerance_m;
+  // Past the goal's normal (only asked once the law is at the end of the path): for the 50 Hz
+  // laws, which drive on along the end tangent, stopping later only moves away, however far to
+  // the side of the goal the robot ended. seed_arc aims further arcs at the goal instead, so it
+  // counts as passed only near it.
+  const bool past = dx * std::cos(g.yaw_rad) + dy * std::sin(g.yaw_rad) >= 0.0;
+  const bool passed =
+    past && (controller_->uses_prediction() || d <= 2.0 * settings_.goal_tolerance_m);
   return passed || d <= settings_.goal_tolerance_m;
 }
 
@@ -255,6 +282,12 @@ Twist FollowerCore::path_tick(int64_t now_ns, double dt_s) {
       at_end_s_ += dt_s;
       if (goal_reached(now_ns)) {
         stopping_ = true;
+        const Pose2 rest = predictor_.stopping_pose(*pose_, pose_ns_, now_ns);
+        const double miss_m = std::hypot(rest.x_m - ref_->goal().x_m, rest.y_m - ref_->goal().y_m);
+        if (miss_m > 2.0 * settings_.goal_tolerance_m) {
+          finish_reason_ = "goal missed by " + std::to_string(static_cast<int>(1e3 * miss_m)) +
+                           " mm";
+        }
       } else if (at_end_s_ > settings_.goal_timeout_s) {
         stopping_ = true;
         finish_reason_ = "goal not reached";

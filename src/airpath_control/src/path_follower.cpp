@@ -1,6 +1,7 @@
 // Copyright 2026 airpath developers. Apache-2.0.
 #include "airpath_control/path_follower.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -30,8 +31,9 @@ FollowerSettings PathFollower::Config::settings() const {
                        "mode must be path or follow, got '" + mode + "'");
   AIRPATH_CONFIG_CHECK(follow_source == "mocap" || follow_source == "target",
                        "follow_source must be mocap or target, got '" + follow_source + "'");
-  AIRPATH_CONFIG_CHECK(std::isfinite(status_period_s) && status_period_s > 0.0,
-                       "status_period_s must be a positive number of seconds");
+  AIRPATH_CONFIG_CHECK(std::isfinite(status_period_s) && status_period_s > 0.0 &&
+                         status_period_s <= 3600.0,
+                       "status_period_s must be a number of seconds in (0, 3600]");
   AIRPATH_CONFIG_CHECK(target_id >= -1 && target_id <= std::numeric_limits<uint32_t>::max(),
                        "target_id must be -1 (any) or a TargetPoint target_id (0..4294967295)");
   FollowerSettings s;
@@ -95,8 +97,15 @@ void PathFollower::configure(core::Context& ctx) {
                          s.total_count, deadline_misses_);
       }
     });
-  state_reader_ = ctx.create_reader<msg::RobotState>(
-    "robot/state", "state",
+  // Keep every state change that arrives between two callbacks: with keep-last 1 a bumper
+  // press and its release arriving together would leave only the release. (The driver itself
+  // refuses forward motion while the bumper or a cliff sensor is set, whatever arrives here.)
+  core::QosSpec state_qos = ctx.qos("robot/state", "state");
+  if (state_qos.history == core::History::kKeepLast) {
+    state_qos.depth = std::max<int32_t>(state_qos.depth, 16);
+  }
+  state_reader_ = std::make_unique<core::Reader<msg::RobotState>>(
+    ctx.participant(), ctx.topic("robot/state"), state_qos, ctx.executor(), ctx.strand(),
     [this](const msg::RobotState& m, const dds_sample_info_t&) { on_state(m); });
   if (config_.mode == "path") {
     trajectory_reader_ = ctx.create_reader<msg::Trajectory>(
@@ -150,13 +159,14 @@ void PathFollower::cleanup() {
 }
 
 void PathFollower::on_tick() {
+  const int64_t now_ns = ctx_->clock().now_ns();
   // keep-last 1 per robot, read (not taken) so the newest pose stays for the next tick.
   pose_reader_->read([this](const msg::Pose2D& p, const dds_sample_info_t&) {
     if (p.robot_id == config_.robot_id) {
       core_->on_pose({p.x_m, p.y_m, p.yaw_rad}, p.header.stamp_ns);
     }
   });
-  write_command(core_->tick(ctx_->clock().now_ns()));
+  write_command(core_->tick(now_ns), now_ns);
   report_change();
 }
 
@@ -188,9 +198,10 @@ void PathFollower::on_state(const msg::RobotState& s) {
   report_change();
 }
 
-void PathFollower::write_command(const Twist& cmd) {
+void PathFollower::write_command(const Twist& cmd, int64_t tick_ns) {
   msg::VelocityCommand m{};
-  m.header.stamp_ns = ctx_->clock().now_ns();
+  // The tick that computed it (before the pose was read), or now for an out-of-tick zero.
+  m.header.stamp_ns = tick_ns >= 0 ? tick_ns : ctx_->clock().now_ns();
   m.header.frame_id = const_cast<char*>("base_link");
   m.robot_id = config_.robot_id;
   m.v_m_s = cmd.v_m_s;

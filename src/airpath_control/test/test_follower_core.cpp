@@ -187,3 +187,58 @@ TEST(FollowerSettings, validate_names_the_bad_setting) {
     EXPECT_NE(std::string(e.what()).find("pose_timeout_s"), std::string::npos);
   }
 }
+
+TEST(FollowerCore, a_trajectory_before_the_first_pose_waits_for_it_instead_of_stopping) {
+  // A latched trajectory can reach the follower before the robot's first pose (another host
+  // starting later): with nothing to lose it waits (zero, IDLE "no pose"), then drives.
+  Rig rig;
+  rig.poses = false;
+  rig.core.set_trajectory(straight(), 3);
+  for (int i = 0; i < 200; ++i) {  // 4 s, well beyond pose_timeout_s + pose_lost_s = 1.2 s
+    ASSERT_EQ(rig.tick(), Twist{});
+  }
+  EXPECT_EQ(rig.core.state(), FollowerState::kIdle);
+  EXPECT_EQ(rig.core.reason(), "no pose");
+  rig.poses = true;
+  for (int i = 0; i < 50; ++i) {
+    rig.tick();
+  }
+  EXPECT_EQ(rig.core.state(), FollowerState::kFollowing);
+  EXPECT_GT(rig.tick().v_m_s, 0.0);
+}
+
+TEST(FollowerCore, follow_mode_resumes_after_a_bumper_clears_and_after_a_pose_loss) {
+  FollowerSettings s;
+  s.follow_mode = true;
+  Rig rig(s);
+  const auto target_ahead = [&] { rig.core.on_target({1.0, 0.0}, rig.now); };
+  for (int i = 0; i < 20; ++i) {
+    target_ahead();
+    rig.tick();
+  }
+  ASSERT_EQ(rig.core.state(), FollowerState::kFollowing);
+  rig.core.on_safety(true, false, false);
+  target_ahead();
+  EXPECT_EQ(rig.tick(), Twist{});
+  EXPECT_EQ(rig.core.state(), FollowerState::kStopped);
+  EXPECT_EQ(rig.core.reason(), "bumper");
+  rig.core.on_safety(false, false, false);
+  target_ahead();
+  rig.tick();
+  EXPECT_EQ(rig.core.state(), FollowerState::kFollowing);
+  // No pose for 3 s: zero and IDLE, never STOPPED (there is no next trajectory to restart it).
+  rig.poses = false;
+  for (int i = 0; i < 150; ++i) {
+    target_ahead();
+    const Twist cmd = rig.tick();
+    if (i >= 11) {  // the last pose is older than pose_timeout_s (0.2 s) from the 11th tick on
+      ASSERT_EQ(cmd, Twist{}) << i;
+    }
+  }
+  EXPECT_EQ(rig.core.state(), FollowerState::kIdle);
+  EXPECT_EQ(rig.core.reason(), "stale pose");
+  rig.poses = true;
+  target_ahead();
+  rig.tick();
+  EXPECT_EQ(rig.core.state(), FollowerState::kFollowing);
+}

@@ -97,5 +97,9 @@ int main(int argc, char** argv) {
   } catch (const UsageError& e) {
     std::cerr << "airpath eval: " << e.what() << '\n';
     return kExitBadInput;
+  } catch (const std::exception& e) {
+    // Anything else (a drawing error from OpenCV, memory): one line, not an abort.
+    std::cerr << "airpath eval: " << e.what() << '\n';
+    return 1;
   }
 }

@@ -31,6 +31,9 @@ RunRecorder::StatusEffect RunRecorder::on_status(const FollowerUpdate& u) {
       }
       return effect;
     }
+    if (u.trajectory_id == closed_trajectory_id_) {
+      return effect;  // the heartbeat of a run already written (e.g. after a timeout)
+    }
     effect.closed = close();
     RunData run;
     run.trajectory_id = u.trajectory_id;
@@ -77,6 +80,9 @@ bool RunRecorder::on_pose(int64_t stamp_ns, double x_m, double y_m, double yaw_r
 std::optional<RunData> RunRecorder::close() {
   std::optional<RunData> out = std::move(run_);
   run_.reset();
+  if (out) {
+    closed_trajectory_id_ = out->trajectory_id;
+  }
   return out;
 }
 

@@ -146,3 +146,15 @@ TEST(RunRecorder, aborts_a_running_run_but_keeps_a_finished_one) {
   EXPECT_EQ(finished->end_ns, kStart + kSecond);
   EXPECT_FALSE(r.abort(kStart, "shutdown"));
 }
+
+TEST(RunRecorder, ignores_the_heartbeat_of_a_run_already_written) {
+  // After a timeout closed trajectory 1, the follower still repeats FOLLOWING 1 once a second:
+  // that must not start a second, partial run of the same trajectory.
+  RunRecorder r("ground_truth");
+  EXPECT_TRUE(r.on_status(status(State::kFollowing, 1, kStart)).started);
+  ASSERT_TRUE(r.abort(kStart + 30 * kSecond, "timeout"));
+  EXPECT_FALSE(r.on_status(status(State::kFollowing, 1, kStart + 31 * kSecond)).started);
+  EXPECT_FALSE(r.on_pose(kStart + 32 * kSecond, 0.0, 0.0, 0.0, 0));
+  // A new trajectory starts a run as usual.
+  EXPECT_TRUE(r.on_status(status(State::kFollowing, 2, kStart + 33 * kSecond)).started);
+}

@@ -65,10 +65,13 @@ void SimMotive::Config::validate() const {
                                    (leader_rigid_body_id < 100 ||
                                     leader_rigid_body_id >= 100 + extra_static_bodies)),
                        "leader_rigid_body_id must differ from rigid_body_id and the static bodies");
-  AIRPATH_CONFIG_CHECK(leader_radius_m > 0 && leader_speed_m_s >= 0 && leader_start_s >= 0 &&
+  AIRPATH_CONFIG_CHECK(std::isfinite(leader_radius_m) && std::isfinite(leader_speed_m_s) &&
+                           std::isfinite(leader_start_s) && std::isfinite(leader_length_m) &&
+                           leader_radius_m > 0 && leader_speed_m_s >= 0 && leader_start_s >= 0 &&
                            leader_length_m >= 0 && std::isfinite(leader_x_m) &&
                            std::isfinite(leader_y_m) && std::isfinite(leader_yaw_rad),
-                       "leader_radius_m must be > 0, leader speed, start and length >= 0");
+                       "leader_* must be finite, leader_radius_m > 0, leader speed, start and "
+                       "length >= 0");
   AIRPATH_CONFIG_CHECK(client_timeout_s > 0 && diagnostics_period_s > 0, "periods must be > 0 s");
   AIRPATH_CONFIG_CHECK(max_catch_up_frames >= 1, "max_catch_up_frames must be >= 1");
 }

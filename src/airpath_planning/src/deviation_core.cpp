@@ -21,7 +21,8 @@ double polyline_length(std::span<const Vec2> points) {
   return length;
 }
 
-PolylineDistance::PolylineDistance(std::span<const Vec2> curve) : curve_(curve.begin(), curve.end()) {
+PolylineDistance::PolylineDistance(std::span<const Vec2> curve)
+: curve_(curve.begin(), curve.end()) {
   if (curve_.empty()) {
     throw std::invalid_argument("the planned curve has no points");
   }

@@ -62,10 +62,12 @@ struct FollowerSettings {
 /// one at once. Bumper, cliff or wheel drop: STOPPED and zero until the next trajectory (the
 /// input must be clear by then). No pose newer than pose_timeout_s: zero and IDLE ("stale
 /// pose"), FOLLOWING again (the reference clock paused) when poses return; stale for
-/// pose_lost_s more: STOPPED ("pose lost"). A 50 Hz law first turns in place (on the predicted
-/// heading) when the robot points more than align_heading_rad away from the path. At the end of the path the command ramps down
-/// within the deceleration limits once the predicted resting point is within goal_tolerance_m
-/// of the goal or past it, then FINISHED.
+/// pose_lost_s more: STOPPED ("pose lost") in path mode. Before the first pose: IDLE ("no
+/// pose") however long. Follow mode only idles on a lost pose, and leaves a safety stop once
+/// the inputs are clear. A 50 Hz law first turns in place (on the predicted heading) when the
+/// robot points more than align_heading_rad away from the path. At the end of the path the
+/// command ramps down within the deceleration limits once the predicted resting point is
+/// within goal_tolerance_m of the goal or past it, then FINISHED.
 class FollowerCore {
  public:
   /// Throws std::invalid_argument if 'settings' do not validate.

@@ -131,7 +131,8 @@ class PathFollower : public core::Component {
   void on_tick();
   void on_trajectory(const msg::Trajectory& t);
   void on_state(const msg::RobotState& s);
-  void write_command(const Twist& cmd);
+  /// Writes 'cmd' stamped with 'tick_ns', the start of the tick that computed it (< 0: now).
+  void write_command(const Twist& cmd, int64_t tick_ns = -1);
   void publish_status();
   void report_change();
 

@@ -69,6 +69,7 @@ class RunRecorder {
  private:
   std::string actual_source_;
   uint32_t latest_trajectory_id_ = 0;
+  uint32_t closed_trajectory_id_ = 0;  ///< the last run closed: its FOLLOWING repeats are stale
   std::vector<PlannedSample> latest_planned_;
   std::optional<RunData> run_;
 };
