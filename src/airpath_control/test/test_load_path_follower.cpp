@@ -11,6 +11,7 @@
 
 #include "airpath_control/sim_loop.hpp"
 #include "airpath_core/host.hpp"
+#include "airpath_core/testing.hpp"
 
 using airpath::core::ComponentIndex;
 using airpath::core::ConfigError;
@@ -23,37 +24,16 @@ namespace {
 
 constexpr const char* kType = "airpath_control::PathFollower";
 
-dds_domainid_t test_domain() { return static_cast<dds_domainid_t>(30 + getpid() % 150); }
+using airpath::core::testing::test_domain;
 
 std::string validate_error(const std::string& yaml) {
-  try {
-    ComponentIndex().load(kType).validate(YAML::Load(yaml));
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  return "(no error)";
+  return airpath::core::testing::validate_error(kType, yaml);
 }
 
 // Runs a host with one follower instance on a thread until the test ends.
-class FollowerHost {
+class FollowerHost : public airpath::core::testing::OneComponentHost {
  public:
-  explicit FollowerHost(const std::string& params) {
-    airpath::core::ProcessSpec spec;
-    spec.name = "follower_test";
-    spec.domain_id = test_domain();
-    spec.instances.push_back({"follower", kType, YAML::Load(params), {}, {}, 1});
-    host_ = std::make_unique<airpath::core::Host>(spec, ComponentIndex());
-    thread_ = std::thread([this] { exit_code_ = host_->run(60.0); });
-  }
-  ~FollowerHost() {
-    host_->stop(0);
-    thread_.join();
-  }
-
- private:
-  std::unique_ptr<airpath::core::Host> host_;
-  std::thread thread_;
-  std::atomic<int> exit_code_{-1};
+  explicit FollowerHost(const std::string& params) : OneComponentHost("follower", kType, params) {}
 };
 
 }  // namespace

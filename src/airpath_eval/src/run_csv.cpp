@@ -17,43 +17,6 @@ using planning::format_double;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-std::string_view trim(std::string_view s) {
-  const auto first = s.find_first_not_of(" \t\r");
-  if (first == std::string_view::npos) {
-    return {};
-  }
-  const auto last = s.find_last_not_of(" \t\r");
-  return s.substr(first, last - first + 1);
-}
-
-std::vector<std::string_view> split(std::string_view line) {
-  std::vector<std::string_view> fields;
-  size_t start = 0;
-  for (;;) {
-    const size_t comma = line.find(',', start);
-    const size_t length = comma == std::string_view::npos ? comma : comma - start;
-    fields.push_back(trim(line.substr(start, length)));
-    if (comma == std::string_view::npos) {
-      return fields;
-    }
-    start = comma + 1;
-  }
-}
-
-std::optional<double> parse_number(std::string_view text) {
-  if (text.empty()) {
-    return std::nullopt;
-  }
-  // strtod accepts "1e3", "-.5", "nan", "inf" (format_double writes NaN as "nan").
-  const std::string copy(text);
-  char* end = nullptr;
-  const double v = std::strtod(copy.c_str(), &end);
-  if (end != copy.c_str() + copy.size()) {
-    return std::nullopt;
-  }
-  return v;
-}
-
 /// Rows of a CSV file with a header, as doubles in the order of 'columns'. The first
 /// 'required' columns must be present and finite; the others may be absent or empty (NaN).
 class NamedTable {
@@ -71,11 +34,11 @@ class NamedTable {
     std::vector<double> values(columns_.size());
     while (std::getline(in_, line)) {
       ++line_no_;
-      const std::string_view text = trim(line);
+      const std::string_view text = planning::trim_csv(line);
       if (text.empty() || text.front() == '#') {
         continue;
       }
-      const std::vector<std::string_view> fields = split(text);
+      const std::vector<std::string_view> fields = planning::split_csv_line(text);
       if (header) {
         read_header(fields, text);
         header = false;
@@ -140,7 +103,7 @@ class NamedTable {
     if (text.empty() && c >= required_) {
       return kNaN;
     }
-    const std::optional<double> v = parse_number(text);
+    const std::optional<double> v = planning::parse_csv_number(text);
     if (!v) {
       throw fail("'" + std::string(text) + "' is not a number (column " +
                  std::string(columns_[c]) + ")");

@@ -11,7 +11,14 @@
 namespace airpath::planning {
 namespace {
 
-std::string_view trim(std::string_view s) {
+bool names_axis(std::string_view name, char axis) {
+  return !name.empty() && (name[0] == axis || name[0] == axis - 'a' + 'A') &&
+         (name.size() == 1 || name[1] == '_');
+}
+
+}  // namespace
+
+std::string_view trim_csv(std::string_view s) {
   const auto first = s.find_first_not_of(" \t\r");
   if (first == std::string_view::npos) {
     return {};
@@ -20,13 +27,13 @@ std::string_view trim(std::string_view s) {
   return s.substr(first, last - first + 1);
 }
 
-std::vector<std::string_view> split(std::string_view line) {
+std::vector<std::string_view> split_csv_line(std::string_view line) {
   std::vector<std::string_view> fields;
   size_t start = 0;
   for (;;) {
     const size_t comma = line.find(',', start);
     const size_t length = comma == std::string_view::npos ? comma : comma - start;
-    fields.push_back(trim(line.substr(start, length)));
+    fields.push_back(trim_csv(line.substr(start, length)));
     if (comma == std::string_view::npos) {
       return fields;
     }
@@ -34,7 +41,7 @@ std::vector<std::string_view> split(std::string_view line) {
   }
 }
 
-std::optional<double> parse_number(std::string_view text) {
+std::optional<double> parse_csv_number(std::string_view text) {
   if (text.empty()) {
     return std::nullopt;
   }
@@ -48,13 +55,6 @@ std::optional<double> parse_number(std::string_view text) {
   return v;
 }
 
-bool names_axis(std::string_view name, char axis) {
-  return !name.empty() && (name[0] == axis || name[0] == axis - 'a' + 'A') &&
-         (name.size() == 1 || name[1] == '_');
-}
-
-}  // namespace
-
 PointTable read_points_csv(std::istream& in, const std::string& source) {
   PointTable table;
   std::string line;
@@ -67,16 +67,16 @@ PointTable read_points_csv(std::istream& in, const std::string& source) {
   };
   while (std::getline(in, line)) {
     ++line_no;
-    const std::string_view row = trim(line);
+    const std::string_view row = trim_csv(line);
     if (row.empty() || row.front() == '#') {
       continue;
     }
-    const std::vector<std::string_view> fields = split(row);
+    const std::vector<std::string_view> fields = split_csv_line(row);
     if (first_row) {
       first_row = false;
       bool numeric = fields.size() >= 2;
       for (size_t i = 0; numeric && i < 2; ++i) {
-        numeric = parse_number(fields[i]).has_value();
+        numeric = parse_csv_number(fields[i]).has_value();
       }
       if (!numeric) {
         std::optional<size_t> xs;
@@ -108,8 +108,8 @@ PointTable read_points_csv(std::istream& in, const std::string& source) {
       ++table.skipped_empty;
       continue;
     }
-    const std::optional<double> x = parse_number(xt);
-    const std::optional<double> y = parse_number(yt);
+    const std::optional<double> x = parse_csv_number(xt);
+    const std::optional<double> y = parse_csv_number(yt);
     if (!x || !y) {
       throw fail("'" + std::string(!x ? xt : yt) + "' is not a number (column " +
                  (!x ? "x" : "y") + ")");

@@ -3,8 +3,10 @@
 #define AIRPATH_PLANNING__POINT_CSV_HPP_
 
 #include <istream>
+#include <optional>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "airpath_planning/spline_core.hpp"
@@ -33,6 +35,15 @@ PointTable read_points_csv(std::istream& in, const std::string& source);
 
 /// Shortest decimal text that reads back to exactly 'value'.
 std::string format_double(double value);
+
+/// 's' without leading and trailing spaces, tabs and '\r'.
+std::string_view trim_csv(std::string_view s);
+
+/// The comma-separated fields of 'line', each trimmed of spaces, tabs and '\r' (views into it).
+std::vector<std::string_view> split_csv_line(std::string_view line);
+
+/// 'text' as a number if all of it is one (strtod's syntax: "1e3", "-.5", "nan", "inf").
+std::optional<double> parse_csv_number(std::string_view text);
 
 }  // namespace airpath::planning
 
