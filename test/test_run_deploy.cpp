@@ -4,6 +4,8 @@
 
 #include <chrono>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "system_fixture.hpp"
 
@@ -139,4 +141,27 @@ TEST_F(SystemTest, example_deploy_ends_by_itself) {
   EXPECT_FALSE(r.timed_out);
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.err.find("heard all 20 messages"), std::string::npos) << r.err;
+}
+
+TEST_F(SystemTest, an_invalid_cyclone_config_is_one_clear_error_and_nothing_starts) {
+  for (const auto& [xml, says] : std::vector<std::pair<std::string, std::string>>{
+         {"<CycloneDDS><Domain><Bogus>1</Bogus></Domain></CycloneDDS>", "Bogus: unknown element"},
+         {"<CycloneDDS><Domain><General><Interfaces><NetworkInterface name=\"nosuch0\"/>"
+          "</Interfaces></General></Domain></CycloneDDS>",
+          "nosuch0: does not match an available interface"},
+         {"not xml", "parser error"}}) {
+    write("broken.xml", xml);
+    const std::string deploy = write("deploy.yaml", "domain_id: " + domain() +
+                                                      "\ncyclone_config: broken.xml\n" +
+                                                      two_processes(domain(), "{}").substr(
+                                                        two_processes(domain(), "{}").find(
+                                                          "processes:")));
+    const CommandResult r = run({"run", deploy, "--duration", "2"});
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_EQ(count_of(r.err, "\n"), 1u) << r.err;  // one line
+    EXPECT_NE(r.err.find("deploy.yaml:2: Cyclone DDS refused cyclone_config "), std::string::npos)
+      << r.err;
+    EXPECT_NE(r.err.find(says), std::string::npos) << r.err;
+    EXPECT_EQ(r.err.find("started process"), std::string::npos) << r.err;
+  }
 }

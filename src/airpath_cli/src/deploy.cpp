@@ -192,6 +192,7 @@ Deploy Parser::parse(const YAML::Node& root, const std::vector<ParamOverride>& o
                        "; a relative path starts at the deploy file's folder)");
       }
       deploy.cyclone_config = path.string();
+      deploy.cyclone_config_line = e.line;
     } else if (e.key == "clock_rate") {
       deploy.clock_rate = scalar<double>(e, "clock_rate");
       if (!std::isfinite(deploy.clock_rate) || deploy.clock_rate <= 0.0) {
@@ -418,6 +419,44 @@ Deploy load_deploy(const std::string& path, const std::vector<ParamOverride>& ov
     throw DeployError(path, 0, "cannot read the deploy file");
   }
   return parse_deploy(text.str(), path, overrides);
+}
+
+void check_cyclone_config(const Deploy& deploy) {
+  if (deploy.cyclone_config.empty()) {
+    return;
+  }
+  // Cyclone reports what it refuses through its log; collect the first error instead of
+  // letting it print, so the user gets one line.
+  struct Capture {
+    std::string first_error;
+  } capture;
+  dds_set_log_sink(
+    [](void* arg, const dds_log_data_t* data) {
+      auto* c = static_cast<Capture*>(arg);
+      if (c->first_error.empty() && (data->priority & (DDS_LC_ERROR | DDS_LC_FATAL)) != 0) {
+        std::string text(data->message, data->size);
+        while (!text.empty() && (text.back() == '\n' || text.back() == '\r')) {
+          text.pop_back();
+        }
+        c->first_error = text;
+      }
+    },
+    &capture);
+  const dds_domainid_t id = deploy.domain_id == DDS_DOMAIN_DEFAULT ? 0 : deploy.domain_id;
+  const dds_entity_t domain = dds_create_domain(id, ("file://" + deploy.cyclone_config).c_str());
+  dds_set_log_sink(nullptr, nullptr);
+  if (domain < 0) {
+    throw DeployError(deploy.file, deploy.cyclone_config_line,
+                      "Cyclone DDS refused cyclone_config " + deploy.cyclone_config + ": " +
+                        (capture.first_error.empty() ? std::string(dds_strretcode(domain))
+                                                     : capture.first_error) +
+                        " (fix the XML, see https://cdds.io/config, or remove cyclone_config)");
+  }
+  if (const dds_return_t rc = dds_delete(domain); rc < 0) {
+    throw DeployError(deploy.file, deploy.cyclone_config_line,
+                      std::string("deleting the domain that checked cyclone_config failed: ") +
+                        dds_strretcode(rc));
+  }
 }
 
 void check_components(const Deploy& deploy, const DeployProcess& process,

@@ -340,6 +340,7 @@ int run_deploy(const RunOptions& options) {
       }
     }
     const core::ComponentIndex index;
+    check_cyclone_config(deploy);
     // Before any participant exists: Cyclone reads its configuration once per domain.
     if (!deploy.cyclone_config.empty()) {
       setenv("CYCLONEDDS_URI", ("file://" + deploy.cyclone_config).c_str(), 1);

@@ -58,6 +58,7 @@ struct Deploy {
   std::string file;                               ///< path as given (used in messages)
   dds_domainid_t domain_id = DDS_DOMAIN_DEFAULT;  ///< DDS_DOMAIN_DEFAULT: from the Cyclone config
   std::string cyclone_config;                     ///< absolute path; empty when not set
+  int cyclone_config_line = 0;                    ///< line of `cyclone_config`
   double clock_rate = 1.0;                        ///< simulated time speed-up over real time
   std::vector<DeployProcess> processes;           ///< in file order
   int processes_line = 0;                         ///< line of the `processes` key
@@ -84,6 +85,11 @@ Deploy parse_deploy(const std::string& text, const std::string& file,
 /// listing the known ones, missing library, bad parameters).
 void check_components(const Deploy& deploy, const DeployProcess& process,
                       const core::ComponentIndex& index);
+
+/// Has Cyclone DDS parse the deploy's cyclone_config (creating and deleting a domain, before any
+/// participant exists). Throws DeployError at the `cyclone_config` line with Cyclone's own
+/// message when it refuses the file: nothing has been started then.
+void check_cyclone_config(const Deploy& deploy);
 
 /// Whether a process placed on 'host' runs on the machine called 'hostname': 'host' empty,
 /// "localhost", equal to 'hostname' or to its first label ("robot" for "robot.lab").
