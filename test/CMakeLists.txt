@@ -29,7 +29,7 @@ if(BUILD_TESTING)
   find_package(GTest REQUIRED)
   find_package(nlohmann_json REQUIRED)
   # Each test drives the installed `airpath` as a user would, on its own DDS domain.
-  foreach(name run_deploy topic_tools sim_pipeline multihost)
+  foreach(name run_deploy topic_tools sim_pipeline multihost faults)
     add_executable(test_${name} test_${name}.cpp)
     target_link_libraries(test_${name} airpath_cli::airpath_cli GTest::gtest_main)
     target_compile_options(test_${name} PRIVATE -Wall -Wextra -Wpedantic -Werror)
@@ -44,6 +44,7 @@ if(BUILD_TESTING)
   target_link_libraries(test_multihost nlohmann_json::nlohmann_json)
   # Three network namespaces (root and iproute2 needed; CI runs as root), ~1 min.
   set_tests_properties(test_multihost PROPERTIES LABELS "system;slow;netns" RUN_SERIAL TRUE)
+  set_tests_properties(test_faults PROPERTIES LABELS "system;slow;faults" RUN_SERIAL TRUE)
   # The end-to-end runs drive the robot for real time: ~1 min each on this machine.
   set_tests_properties(test_sim_pipeline PROPERTIES LABELS "system;slow" RUN_SERIAL TRUE)
   # Smoke run of the chain benchmark: it completes and prints its table (timing is not judged).

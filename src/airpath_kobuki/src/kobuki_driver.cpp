@@ -78,6 +78,7 @@ struct KobukiDriver::Impl {
   uint64_t disconnects = 0;
   uint64_t write_errors = 0;
   uint64_t dropped_bytes = 0;
+  uint64_t command_timeouts_logged = 0;
   uint64_t last_diag_packets = 0;
   int64_t last_diag_ns = 0;
 
@@ -167,6 +168,12 @@ struct KobukiDriver::Impl {
       core->receive(batch.bytes, now(), tx,
                     [this, stamp](const Feedback& fb) { on_feedback(fb, stamp); });
       write(tx);
+      if (core->command_timeouts() != command_timeouts_logged) {
+        // Logged after the zero has been written: the line's time is when the robot got it.
+        command_timeouts_logged = core->command_timeouts();
+        ctx->log().warn("no fresh control/cmd_vel for {} s: commanded zero ({} times so far)",
+                        config.cmd_timeout_s, command_timeouts_logged);
+      }
     }
     if (batch.failed) {
       lose(batch.error);
