@@ -42,6 +42,7 @@ if(BUILD_TESTING)
   endforeach()
   target_link_libraries(test_sim_pipeline nlohmann_json::nlohmann_json)
   target_link_libraries(test_multihost nlohmann_json::nlohmann_json)
+  target_link_libraries(test_faults nlohmann_json::nlohmann_json)
   # Three network namespaces (root and iproute2 needed; CI runs as root), ~1 min.
   set_tests_properties(test_multihost PROPERTIES LABELS "system;slow;netns" RUN_SERIAL TRUE)
   set_tests_properties(test_faults PROPERTIES LABELS "system;slow;faults" RUN_SERIAL TRUE)

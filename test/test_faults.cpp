@@ -2,11 +2,13 @@
 // Faults on the running simulated system (deploy/sim_split.yaml, one OS process per deploy
 // process, on loopback): what the robot does, measured from the processes' own log lines.
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 #include <signal.h>
 #include <time.h>
 
 #include <chrono>
 #include <cstdio>
+#include <fstream>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -93,4 +95,23 @@ TEST_F(SystemTest, laptop_killed_mid_path_the_robot_gets_zero_within_the_command
   EXPECT_LE(after_ms, 250);
   // And it stays stopped: one timeout, nothing commanded after it.
   EXPECT_EQ(count_of(r.err, "commanded zero ("), 1u) << r.err;
+}
+
+TEST_F(SystemTest, mocap_out_for_half_a_second_mid_path_the_robot_stays_within_10_mm) {
+  // Simulated Motive sends nothing for 0.5 s, 9 s after start (the robot is mid-path); pose
+  // fusion bridges with odometry. No random tracking losses, so the dropout is the only gap.
+  const auto run_dir = dir_ / "dropout";
+  const CommandResult r =
+    run({"--domain", domain(), "run", std::string(AIRPATH_DEPLOY_DIR) + "/sim.yaml", "--set",
+         "sim_motive.dropout_s=0.5", "--set", "sim_motive.dropout_start_s=9", "--set",
+         "sim_motive.tracking_loss_rate_hz=0", "--record", run_dir.string(), "--duration", "150"},
+        180.0);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("no mocap of rigid body 1 for 0.1 s"), std::string::npos) << r.err;
+  std::ifstream in(run_dir / "report.json");
+  const nlohmann::json report = nlohmann::json::parse(in);
+  std::printf("0.5 s mocap dropout mid-path: rms %.3f mm, max %.3f mm\n",
+              report.at("rms_mm").get<double>(), report.at("max_mm").get<double>());
+  EXPECT_TRUE(report.at("finished").get<bool>()) << report.dump(2);
+  EXPECT_LT(report.at("max_mm").get<double>(), 10.0) << report.dump(2);
 }
