@@ -115,3 +115,31 @@ TEST_F(SystemTest, mocap_out_for_half_a_second_mid_path_the_robot_stays_within_1
   EXPECT_TRUE(report.at("finished").get<bool>()) << report.dump(2);
   EXPECT_LT(report.at("max_mm").get<double>(), 10.0) << report.dump(2);
 }
+
+TEST_F(SystemTest, mocap_out_for_two_seconds_the_robot_stops_in_a_controlled_way_and_resumes) {
+  // 2 s without mocap mid-path: odometry bridges the first second, then the follower brakes to
+  // a stop within its limits (not a blind drive, not an abrupt zero) and, once mocap is back,
+  // finishes the path.
+  const auto run_dir = dir_ / "outage";
+  const CommandResult r =
+    run({"--domain", domain(), "run", std::string(AIRPATH_DEPLOY_DIR) + "/sim.yaml", "--set",
+         "sim_motive.dropout_s=2", "--set", "sim_motive.dropout_start_s=9", "--set",
+         "sim_motive.tracking_loss_rate_hz=0", "--record", run_dir.string(), "--duration", "150"},
+        180.0);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string stop = line_with(r.err, "trajectory 1: IDLE, dead reckoning");
+  ASSERT_FALSE(stop.empty()) << r.err;
+  const std::string lost = line_with(r.err, "no mocap of rigid body 1 for 0.1 s");
+  ASSERT_FALSE(lost.empty()) << r.err;
+  // FOLLOWING again after the stop: the path went on when mocap came back.
+  const auto resumed = r.err.find("trajectory 1: FOLLOWING", r.err.find(stop));
+  EXPECT_NE(resumed, std::string::npos) << r.err;
+  std::ifstream in(run_dir / "report.json");
+  const nlohmann::json report = nlohmann::json::parse(in);
+  std::printf("2 s mocap outage: controlled stop %lld ms after the first missed deadline, then "
+              "resumed; rms %.3f mm, max %.3f mm\n",
+              static_cast<long long>(*log_time_ms(stop) - *log_time_ms(lost)),
+              report.at("rms_mm").get<double>(), report.at("max_mm").get<double>());
+  EXPECT_TRUE(report.at("finished").get<bool>()) << report.dump(2);
+  EXPECT_LT(report.at("max_mm").get<double>(), 10.0) << report.dump(2);
+}

@@ -14,6 +14,7 @@ goal_tolerance_m: 0.002
 goal_timeout_s: 10.0
 align_heading_rad: 0.05       # 50 Hz laws turn in place first when the heading is further off (0: never)
 align_w_max_rad_s: 1.5
+dead_reckoning_max_s: 1.0     # odometry-only poses this long: controlled stop until mocap returns (0: never)
 v_max_m_s: 0.7                # Kobuki limits: ../shared/reference/kobuki.md section 4
 w_max_rad_s: 3.141592653589793
 wheel_max_m_s: 0.7

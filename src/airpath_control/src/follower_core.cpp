@@ -51,6 +51,7 @@ void FollowerSettings::validate() const {
     throw std::invalid_argument("latency_s + wheel_lag_s must be at most 0.8 s");
   }
   positive(align_w_max_rad_s, "align_w_max_rad_s");
+  non_negative(dead_reckoning_max_s, "dead_reckoning_max_s");
   limits.validate();
   params.validate();
   follow.validate();
@@ -75,6 +76,7 @@ Settings FollowerCore::settings() const {
                {"pose_timeout_s", number_text(s.pose_timeout_s)},
                {"goal_tolerance_m", number_text(s.goal_tolerance_m)},
                {"align_heading_rad", number_text(s.align_heading_rad)},
+               {"dead_reckoning_max_s", number_text(s.dead_reckoning_max_s)},
                {"v_max_m_s", number_text(s.limits.v_max_m_s)},
                {"w_max_rad_s", number_text(s.limits.w_max_rad_s)},
                {"a_accel_m_s2", number_text(s.limits.accel.linear_accel_m_s2)},
@@ -122,7 +124,7 @@ void FollowerCore::set_trajectory(std::vector<TrajectorySample> samples,
   set_state(FollowerState::kFollowing, "");
 }
 
-void FollowerCore::on_pose(const Pose2& pose, int64_t stamp_ns) {
+void FollowerCore::on_pose(const Pose2& pose, int64_t stamp_ns, bool dead_reckoned) {
   if (!std::isfinite(pose.x_m) || !std::isfinite(pose.y_m) || !std::isfinite(pose.yaw_rad)) {
     return;
   }
@@ -131,6 +133,11 @@ void FollowerCore::on_pose(const Pose2& pose, int64_t stamp_ns) {
   }
   pose_ = pose;
   pose_ns_ = stamp_ns;
+  if (!dead_reckoned) {
+    dead_reckoning_since_ns_ = -1;
+  } else if (dead_reckoning_since_ns_ < 0) {
+    dead_reckoning_since_ns_ = stamp_ns;
+  }
 }
 
 void FollowerCore::on_target(Vec2 position, int64_t stamp_ns) {
@@ -254,6 +261,15 @@ std::optional<Twist> FollowerCore::align_tick(double dt_s) {
 }
 
 Twist FollowerCore::path_tick(int64_t now_ns, double dt_s) {
+  if (settings_.dead_reckoning_max_s > 0.0 && dead_reckoning_since_ns_ >= 0 &&
+      static_cast<double>(pose_ns_ - dead_reckoning_since_ns_) * 1e-9 >
+        settings_.dead_reckoning_max_s) {
+    // Controlled stop: brake within the limits, the law and its reference wait for mocap.
+    set_state(FollowerState::kIdle, "dead reckoning");
+    const Twist cmd = limiter_.step({}, dt_s);
+    predictor_.record(now_ns, cmd);
+    return cmd;
+  }
   set_state(FollowerState::kFollowing, "");
   const bool predict = settings_.predict && controller_->uses_prediction();
   const int64_t latency_ns = horizon_ns();

@@ -49,6 +49,7 @@ FollowerSettings PathFollower::Config::settings() const {
   s.goal_timeout_s = goal_timeout_s;
   s.align_heading_rad = align_heading_rad;
   s.align_w_max_rad_s = align_w_max_rad_s;
+  s.dead_reckoning_max_s = dead_reckoning_max_s;
   s.limits.v_max_m_s = v_max_m_s;
   s.limits.w_max_rad_s = w_max_rad_s;
   s.limits.wheel_max_m_s = wheel_max_m_s;
@@ -163,7 +164,8 @@ void PathFollower::on_tick() {
   // keep-last 1 per robot, read (not taken) so the newest pose stays for the next tick.
   pose_reader_->read([this](const msg::Pose2D& p, const dds_sample_info_t&) {
     if (p.robot_id == config_.robot_id) {
-      core_->on_pose({p.x_m, p.y_m, p.yaw_rad}, p.header.stamp_ns);
+      core_->on_pose({p.x_m, p.y_m, p.yaw_rad}, p.header.stamp_ns,
+                     p.source == airpath_msg_POSE_SOURCE_ODOMETRY);
     }
   });
   write_command(core_->tick(now_ns), now_ns);

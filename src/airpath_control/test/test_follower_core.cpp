@@ -242,3 +242,42 @@ TEST(FollowerCore, follow_mode_resumes_after_a_bumper_clears_and_after_a_pose_lo
   rig.tick();
   EXPECT_EQ(rig.core.state(), FollowerState::kFollowing);
 }
+
+TEST(FollowerCore, odometry_alone_for_too_long_brakes_to_a_stop_and_mocap_resumes_the_path) {
+  // Poses keep coming (the odometry-only writer), but from odometry alone: after
+  // dead_reckoning_max_s (1 s) the follower brakes within the limits instead of driving blind.
+  FollowerSettings s;
+  s.controller = "tracking";  // drives off at once, whatever the pose
+  Rig rig(s);
+  rig.core.set_trajectory(straight(), 5);
+  for (int i = 0; i < 50; ++i) {
+    rig.tick();
+  }
+  const double cruising = rig.tick().v_m_s;
+  ASSERT_GT(cruising, 0.05);
+  rig.poses = false;  // this test feeds the poses itself below
+  std::vector<double> v;
+  for (int i = 0; i < 150; ++i) {  // 3 s of dead reckoning
+    rig.now += kTick;
+    rig.core.on_pose({0.0, 0.0, 0.0}, rig.now - 4'000'000, true);
+    v.push_back(rig.core.tick(rig.now).v_m_s);
+  }
+  // Driving on for the first second (0.05 s margin for the first pose's age), then braking at
+  // no more than a_decel = 0.6 m/s^2 (0.012 m/s per 20 ms tick), down to zero.
+  for (int i = 0; i < 48; ++i) {
+    EXPECT_GT(v[static_cast<size_t>(i)], 0.0) << i;
+  }
+  for (size_t i = 1; i < v.size(); ++i) {
+    EXPECT_LE(v[i - 1] - v[i], 0.6 * 0.02 + 1e-9) << i;
+  }
+  EXPECT_EQ(v.back(), 0.0);
+  EXPECT_EQ(rig.core.state(), FollowerState::kIdle);
+  EXPECT_EQ(rig.core.reason(), "dead reckoning");
+  // Mocap back: the path goes on.
+  rig.poses = true;
+  for (int i = 0; i < 25; ++i) {
+    rig.tick();
+  }
+  EXPECT_EQ(rig.core.state(), FollowerState::kFollowing);
+  EXPECT_GT(rig.tick().v_m_s, 0.0);
+}

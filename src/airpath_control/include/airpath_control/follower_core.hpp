@@ -45,6 +45,11 @@ struct FollowerSettings {
   /// first keeps the start on the curve instead of cutting a loop into it.
   double align_heading_rad = 0.05;
   double align_w_max_rad_s = 1.5;       ///< yaw rate of that turn
+  /// Path mode: poses from odometry alone (mocap lost) for longer than this: a controlled stop
+  /// (braking within the limits, the reference paused, IDLE "dead reckoning") until mocap
+  /// returns, when it goes on (0: drive on odometry as long as it lasts). Odometry drifts
+  /// a few mm per metre; a short dropout is bridged, a long one is not driven blind.
+  double dead_reckoning_max_s = 1.0;
   MotionLimits limits;
   ControllerParams params;
   FollowParams follow;
@@ -76,8 +81,8 @@ class FollowerCore {
   /// Starts following 'samples' (`map`) at once; throws std::invalid_argument for a trajectory
   /// that cannot be followed (the follower is left as it was).
   void set_trajectory(std::vector<TrajectorySample> samples, uint32_t trajectory_id);
-  /// A measured pose of the robot at 'stamp_ns'.
-  void on_pose(const Pose2& pose, int64_t stamp_ns);
+  /// A pose of the robot at 'stamp_ns'; 'dead_reckoned' when it comes from odometry alone.
+  void on_pose(const Pose2& pose, int64_t stamp_ns, bool dead_reckoned = false);
   /// A position of the target (follow mode) at 'stamp_ns'.
   void on_target(Vec2 position, int64_t stamp_ns);
   /// The robot's safety inputs; any set stops the follower.
@@ -135,6 +140,7 @@ class FollowerCore {
   int64_t pose_ns_ = 0;
   int64_t last_tick_ns_ = -1;
   int64_t stale_since_ns_ = -1;
+  int64_t dead_reckoning_since_ns_ = -1;  ///< stamp of the first pose of odometry alone
   double at_end_s_ = 0.0;
   double progress_m_ = 0.0;
   double goal_distance_m_ = 0.0;

@@ -40,6 +40,7 @@ class PathFollower : public core::Component {
     double goal_timeout_s = FollowerSettings{}.goal_timeout_s;
     double align_heading_rad = FollowerSettings{}.align_heading_rad;
     double align_w_max_rad_s = FollowerSettings{}.align_w_max_rad_s;
+    double dead_reckoning_max_s = FollowerSettings{}.dead_reckoning_max_s;
     double v_max_m_s = MotionLimits{}.v_max_m_s;
     double w_max_rad_s = MotionLimits{}.w_max_rad_s;
     double wheel_max_m_s = MotionLimits{}.wheel_max_m_s;
@@ -85,6 +86,8 @@ class PathFollower : public core::Component {
       a("align_heading_rad", align_heading_rad, "rad",
         "50 Hz laws: turn in place first when the heading is this far off the path (0: never)");
       a("align_w_max_rad_s", align_w_max_rad_s, "rad/s", "yaw rate of that turn");
+      a("dead_reckoning_max_s", dead_reckoning_max_s, "s",
+        "poses from odometry alone this long: controlled stop until mocap returns (0: never)");
       a("v_max_m_s", v_max_m_s, "m/s", "speed limit (v and w scaled together)");
       a("w_max_rad_s", w_max_rad_s, "rad/s", "yaw rate limit (v and w scaled together)");
       a("wheel_max_m_s", wheel_max_m_s, "m/s", "wheel speed limit |v| + |w| 0.115 m");
