@@ -8,6 +8,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <optional>
 #include <sstream>
@@ -142,4 +143,38 @@ TEST_F(SystemTest, mocap_out_for_two_seconds_the_robot_stops_in_a_controlled_way
               report.at("rms_mm").get<double>(), report.at("max_mm").get<double>());
   EXPECT_TRUE(report.at("finished").get<bool>()) << report.dump(2);
   EXPECT_LT(report.at("max_mm").get<double>(), 10.0) << report.dump(2);
+}
+
+TEST_F(SystemTest, serial_unplugged_mid_path_the_driver_reconnects_within_2_s) {
+  // The simulated Kobuki closes its pty 9 s after start and opens a new one 1 s later (the USB
+  // cable pulled and plugged back): the driver must find it again by itself.
+  const auto run_dir = dir_ / "unplug";
+  const CommandResult r =
+    run({"--domain", domain(), "run", std::string(AIRPATH_DEPLOY_DIR) + "/sim.yaml", "--set",
+         "sim_kobuki.unplug_at_s=9", "--set", "sim_kobuki.unplug_for_s=1", "--record",
+         run_dir.string(), "--duration", "150"},
+        180.0);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  const std::string unplugged = line_with(r.err, "unplugging the simulated Kobuki");
+  ASSERT_FALSE(unplugged.empty()) << r.err;
+  // The second "simulated Kobuki on" is the new pty, the second "receiving feedback" the driver
+  // back on it.
+  const auto second = [&](const std::string& needle) {
+    const auto first = r.err.find(needle);
+    const auto again = first == std::string::npos ? first : r.err.find(needle, first + 1);
+    if (again == std::string::npos) {
+      return std::string();
+    }
+    return line_with(r.err.substr(r.err.rfind('\n', again) + 1), needle);
+  };
+  const std::string replugged = second("simulated Kobuki on ");
+  const std::string back = second("receiving feedback from the Kobuki");
+  ASSERT_FALSE(replugged.empty()) << r.err;
+  ASSERT_FALSE(back.empty()) << r.err;
+  const int64_t reconnect_ms = *log_time_ms(back) - *log_time_ms(replugged);
+  std::printf("serial unplugged for 1 s: the driver was back %lld ms after the new pty appeared "
+              "(%lld ms after the unplug)\n", static_cast<long long>(reconnect_ms),
+              static_cast<long long>(*log_time_ms(back) - *log_time_ms(unplugged)));
+  EXPECT_LE(reconnect_ms, 2000);
+  EXPECT_TRUE(std::filesystem::exists(run_dir / "report.json"));
 }

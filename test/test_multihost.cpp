@@ -39,10 +39,11 @@ class ThreeHosts {
     const std::string net = "10.232." + std::to_string(getpid() % 250) + ".";
     h.switch_ = p + "s";
     const char* roles[] = {"l", "r", "m"};
+    const std::string in_switch = "ip -n " + h.switch_ + " ";
     std::vector<std::string> steps{"ip netns add " + h.switch_,
-                                   "ip -n " + h.switch_ + " link add br0 type bridge",
-                                   "ip -n " + h.switch_ + " link set br0 type bridge mcast_snooping 0",
-                                   "ip -n " + h.switch_ + " link set br0 up"};
+                                   in_switch + "link add br0 type bridge",
+                                   in_switch + "link set br0 type bridge mcast_snooping 0",
+                                   in_switch + "link set br0 up"};
     for (int i = 0; i < 3; ++i) {
       const std::string ns = p + roles[i];
       const std::string address = net + std::to_string(i + 1);
@@ -50,8 +51,8 @@ class ThreeHosts {
       h.addresses_.push_back(address);
       steps.insert(steps.end(),
                    {"ip netns add " + ns,
-                    "ip link add " + ns + " netns " + ns + " type veth peer name " + ns + "p netns " +
-                      h.switch_,
+                    "ip link add " + ns + " netns " + ns + " type veth peer name " + ns +
+                      "p netns " + h.switch_,
                     "ip -n " + h.switch_ + " link set " + ns + "p master br0",
                     "ip -n " + h.switch_ + " link set " + ns + "p up",
                     "ip -n " + ns + " addr add " + address + "/24 dev " + ns,
