@@ -1,12 +1,8 @@
 // Copyright 2026 airpath developers. Apache-2.0.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <algorithm>
-#include <atomic>
-#include <memory>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "airpath_control/sim_loop.hpp"

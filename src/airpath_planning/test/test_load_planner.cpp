@@ -1,14 +1,10 @@
 // Copyright 2026 airpath developers. Apache-2.0.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
-#include <atomic>
 #include <algorithm>
 #include <cmath>
-#include <memory>
 #include <numbers>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "airpath_core/host.hpp"
