@@ -43,7 +43,10 @@ natnet::Version ClientSession::version() const {
   if (config_.forced_version.known()) {
     return config_.forced_version;
   }
-  return server_ ? server_->sender.natnet_version : natnet::Version{};
+  // While connecting again the last server's version is stale: the new server may speak
+  // another one, and a frame parsed with the wrong layout is garbage or an error.
+  return state_ == State::kStreaming && server_ ? server_->sender.natnet_version
+                                                : natnet::Version{};
 }
 
 std::optional<double> ClientSession::network_delay_s() const {
@@ -63,19 +66,57 @@ std::vector<uint8_t> ClientSession::disconnect_message() {
   return encode(MessageId::kDisconnect, natnet::Empty{});
 }
 
+void ClientSession::connect(int64_t now, std::vector<std::vector<uint8_t>>& out) {
+  // The empty NAT_CONNECT: accepted by every Motive version (natnet.md §2).
+  out.push_back(encode(MessageId::kConnect, natnet::ConnectRequest{}));
+  ++counters_.connect_attempts;
+  next_connect_ns_ = now + ns(config_.connect_retry_s);
+}
+
+void ClientSession::start_over(Reconnect cause, int64_t now,
+                               std::vector<std::vector<uint8_t>>& out) {
+  last_reconnect_ = cause;
+  // Counted once per outage: not again while no frame came since the last handshake (a server
+  // that answers but does not stream, e.g. during a long dropout, is asked every timeout).
+  const bool outage = frames_since_handshake_ > 0 || handshakes_ == 0;
+  switch (outage ? cause : Reconnect::kNone) {
+    case Reconnect::kSilence:
+      ++counters_.reconnects;
+      break;
+    case Reconnect::kUndecodable:
+      ++counters_.undecodable_reconnects;
+      break;
+    case Reconnect::kFrameNumberReset:
+      ++counters_.server_restarts;
+      break;
+    case Reconnect::kNone:
+      break;
+  }
+  state_ = State::kConnecting;
+  // Whatever the session learnt belongs to the old server: its rigid bodies may differ, its
+  // numbers start anywhere (no gap, nothing out of order), its rate and delay are re-measured.
+  names_.clear();
+  has_model_definitions_ = false;
+  frame_rate_pending_ = false;
+  frame_rate_hz_ = 0.0;
+  have_last_frame_ = false;
+  undecodable_run_ = 0;
+  older_run_ = 0;
+  echo_rtts_ns_.clear();
+  system_latency_s_ = 0.0;
+  connect(now, out);
+}
+
 void ClientSession::on_timer(int64_t now, std::vector<std::vector<uint8_t>>& out) {
-  if (state_ == State::kStreaming && now - last_rx_ns_ > ns(config_.server_timeout_s)) {
-    // The server went quiet (restarted, unplugged, or forgot a unicast client): start over.
-    state_ = State::kConnecting;
-    ++counters_.reconnects;
-    next_connect_ns_ = now;
+  if (state_ == State::kStreaming && now - last_frame_ns_ > ns(config_.server_timeout_s)) {
+    // No frame: Motive restarted, was unplugged, or forgot a unicast client. A restarted
+    // Motive takes keep-alives only from clients it knows, so it must hear a NAT_CONNECT.
+    start_over(Reconnect::kSilence, now, out);
+    return;
   }
   if (state_ == State::kConnecting) {
     if (now >= next_connect_ns_) {
-      // The empty NAT_CONNECT: accepted by every Motive version (natnet.md §2).
-      out.push_back(encode(MessageId::kConnect, natnet::ConnectRequest{}));
-      ++counters_.connect_attempts;
-      next_connect_ns_ = now + ns(config_.connect_retry_s);
+      connect(now, out);
     }
     return;
   }
@@ -125,13 +166,7 @@ DecodeError ClientSession::handle(std::span<const uint8_t> datagram, int64_t arr
       ++counters_.frames_before_server_info;
       return {};
     }
-    const size_t before = counters_.decode_errors_total();
-    handle_frame(datagram, arrival, bodies, out);
-    if (counters_.decode_errors_total() != before) {
-      return last_error_;
-    }
-    last_rx_ns_ = arrival;
-    return {};
+    return handle_frame(datagram, arrival, bodies, out);
   }
   if (id == MessageId::kModelDef && !version().known()) {
     return reject(DecodeError{DecodeErrorKind::kUnsupportedVersion, 0,
@@ -140,13 +175,16 @@ DecodeError ClientSession::handle(std::span<const uint8_t> datagram, int64_t arr
   if (DecodeError e = natnet::decode(datagram, version(), message_)) {
     return reject(std::move(e));
   }
-  last_rx_ns_ = arrival;
   switch (id) {
     case MessageId::kServerInfo: {
       server_ = std::get<natnet::ServerInfo>(message_.body);
       ++counters_.server_infos;
       if (state_ != State::kStreaming) {
         state_ = State::kStreaming;
+        ++handshakes_;
+        frames_since_handshake_ = 0;
+        last_handshake_ns_ = arrival;
+        last_frame_ns_ = arrival;  // the first frame has server_timeout_s to come
         next_keepalive_ns_ = arrival;
         next_echo_ns_ = arrival;
         if (config_.request_model_definitions) {
@@ -205,30 +243,53 @@ DecodeError ClientSession::handle(std::span<const uint8_t> datagram, int64_t arr
   return {};
 }
 
-void ClientSession::handle_frame(std::span<const uint8_t> datagram, int64_t arrival,
-                                 std::vector<RigidBodyPose>& bodies,
-                                 std::vector<std::vector<uint8_t>>& out) {
+DecodeError ClientSession::handle_frame(std::span<const uint8_t> datagram, int64_t arrival,
+                                        std::vector<RigidBodyPose>& bodies,
+                                        std::vector<std::vector<uint8_t>>& out) {
   const natnet::Version v = version();
+  const bool forced = config_.forced_version.known();
   if (DecodeError e = natnet::decode_frame(datagram, v, frame_)) {
     reject(std::move(e));
-    return;
+    // A run of undecodable frames: the server now speaks another version (Motive restarted
+    // with other settings). Ask it again, at most once per connect_retry_s should the new
+    // server info lie. A forced version cannot change, so connecting again would not help.
+    if (state_ == State::kStreaming && !forced && ++undecodable_run_ >= kUndecodableRun &&
+        arrival - last_handshake_ns_ >= ns(config_.connect_retry_s)) {
+      start_over(Reconnect::kUndecodable, arrival, out);
+    }
+    return last_error_;
   }
+  undecodable_run_ = 0;
   const int32_t f = frame_.frame_number;
   if (have_last_frame_) {
     const int64_t step = static_cast<int64_t>(f) - last_frame_number_;
-    if (step <= 0 && -step < kResetFrames) {
-      ++counters_.out_of_order;  // never overwrite a fresher pose with an older one
-      return;
+    bool reset = step <= -kResetFrames || step >= 100 * kResetFrames;
+    if (step <= 0 && !reset) {
+      if (++older_run_ < kOlderRun) {
+        ++counters_.out_of_order;  // never overwrite a fresher pose with an older one
+        return {};
+      }
+      reset = true;  // a restarted server whose numbers start a little below the old ones
     }
-    if (step > 1 && step < 100 * kResetFrames) {
+    if (reset) {
+      ++counters_.frame_number_resets;
+      // Motive restarted (or looped a recording): maybe with another version and other rigid
+      // bodies. Drop the frame and ask; a forced version keeps the frame as the first one.
+      start_over(Reconnect::kFrameNumberReset, arrival, out);
+      if (!forced) {
+        ++counters_.frames_before_server_info;
+        return {};
+      }
+    } else if (step > 1) {
       counters_.frames_missing += static_cast<uint64_t>(step - 1);
       ++counters_.gap_events;
-    } else if (step <= 0 || step >= 100 * kResetFrames) {
-      ++counters_.frame_number_resets;
     }
   }
+  older_run_ = 0;
   have_last_frame_ = true;
   last_frame_number_ = f;
+  last_frame_ns_ = arrival;
+  ++frames_since_handshake_;
   ++counters_.frames;
   if (counters_.first_frame_number < 0) {
     counters_.first_frame_number = f;
@@ -289,6 +350,7 @@ void ClientSession::handle_frame(std::span<const uint8_t> datagram, int64_t arri
     }
     request_model_definitions(arrival, out);
   }
+  return {};
 }
 
 }  // namespace airpath::mocap

@@ -9,8 +9,17 @@
 namespace airpath::mocap {
 namespace {
 
-// Protocol deadlines (connect retry, keep-alive, echo) are checked at this period.
-constexpr double kHousekeeping_s = 0.1;
+// Protocol deadlines (connect retry, server timeout, keep-alive, echo) are checked at this
+// period: a fifth of the default connect_retry_s, so a retry is at most 50 ms late.
+constexpr double kHousekeeping_s = 0.05;
+
+// "4.1", or "4.1.2.0" when the build or revision is set.
+std::string short_version(const natnet::Version& v) {
+  if (v.build == 0 && v.revision == 0) {
+    return std::to_string(v.major) + "." + std::to_string(v.minor);
+  }
+  return v.to_string();
+}
 
 }  // namespace
 
@@ -149,9 +158,73 @@ void NatnetClient::send(const std::vector<std::vector<uint8_t>>& datagrams) {
 }
 
 void NatnetClient::on_timer() {
+  // Frames queued while this strand was busy are data, not silence: handle them first.
+  on_datagrams();
   outgoing_.clear();
   session_->on_timer(ctx_->clock().now_ns(), outgoing_);
   send(outgoing_);
+  log_state_change();
+}
+
+void NatnetClient::log_state_change() {
+  const ClientSession::State state = session_->state();
+  if (state != last_state_) {
+    last_state_ = state;
+    if (state == ClientSession::State::kConnecting) {
+      if (session_->frames_since_handshake() == 0 || !server_version_) {
+        return;  // no frame since the last handshake: said already, or never streamed
+      }
+      std::string cause = "restarted (frame number reset)";
+      if (session_->last_reconnect() == ClientSession::Reconnect::kSilence) {
+        cause = fmt::format("silent for {} s", config_.server_timeout_s);
+      } else if (session_->last_reconnect() == ClientSession::Reconnect::kUndecodable) {
+        cause = "frames do not decode as NatNet " + short_version(*server_version_);
+      }
+      ctx_->log().warn("NatNet server {} {}: connecting again", server_.to_string(), cause);
+      restart_announced_ = true;
+      return;
+    }
+    if (!session_->server()) {
+      return;
+    }
+    const auto& s = session_->server()->sender;
+    if (!server_version_) {
+      ctx_->log().info("connected to {} {}.{}.{}.{}, NatNet {}", s.name, s.app_version[0],
+                       s.app_version[1], s.app_version[2], s.app_version[3],
+                       session_->version().to_string());
+      server_version_ = s.natnet_version;
+      warn_transport_mismatch();
+      return;
+    }
+    // Another version is news even after handshakes that found no stream.
+    restart_announced_ = restart_announced_ || s.natnet_version != *server_version_;
+  }
+  // Said at the first frame after the handshake: a server that answers during a dropout is
+  // not streaming again yet.
+  if (restart_announced_ && state == ClientSession::State::kStreaming && session_->server() &&
+      session_->frames_since_handshake() > 0) {
+    const natnet::Version v = session_->server()->sender.natnet_version;
+    if (v != *server_version_) {
+      ctx_->log().info("NatNet server {} restarted: NatNet {} (was {}), streaming again",
+                       server_.to_string(), short_version(v), short_version(*server_version_));
+    } else {
+      ctx_->log().info("NatNet server {} back: NatNet {}, streaming again", server_.to_string(),
+                       short_version(v));
+    }
+    restart_announced_ = false;
+    server_version_ = v;
+    warn_transport_mismatch();
+  }
+}
+
+void NatnetClient::warn_transport_mismatch() {
+  const natnet::ServerInfo& info = *session_->server();
+  if (info.has_connection_info && info.is_multicast != (config_.transport == "multicast")) {
+    ctx_->log().warn(
+        "the server streams {} but this client is set to {}: set transport to match "
+        "Motive's streaming pane",
+        info.is_multicast ? "multicast" : "unicast", config_.transport);
+  }
 }
 
 void NatnetClient::on_datagrams() {
@@ -169,6 +242,7 @@ void NatnetClient::on_datagrams() {
       ctx_->log().warn("rejected a datagram from {}: {} ({} rejected so far)", d.from.to_string(),
                        e.message(), session_->counters().decode_errors_total());
     }
+    log_state_change();
     for (const RigidBodyPose& p : bodies_) {
       msg::MocapRigidBody m{};
       m.header.stamp_ns = p.exposure_ns;
@@ -190,23 +264,6 @@ void NatnetClient::on_datagrams() {
     }
   }
   send(outgoing_);
-  const ClientSession::State state = session_->state();
-  if (state != last_state_) {
-    last_state_ = state;
-    if (state == ClientSession::State::kStreaming && session_->server()) {
-      const auto& s = session_->server()->sender;
-      ctx_->log().info("connected to {} {}.{}.{}.{}, NatNet {}", s.name, s.app_version[0],
-                       s.app_version[1], s.app_version[2], s.app_version[3],
-                       session_->version().to_string());
-      if (session_->server()->has_connection_info &&
-          session_->server()->is_multicast != (config_.transport == "multicast")) {
-        ctx_->log().warn(
-            "the server streams {} but this client is set to {}: set transport to match "
-            "Motive's streaming pane",
-            session_->server()->is_multicast ? "multicast" : "unicast", config_.transport);
-      }
-    }
-  }
 }
 
 void NatnetClient::publish_diagnostics() {
@@ -237,6 +294,9 @@ void NatnetClient::publish_diagnostics() {
       .add("network_delay_ms", 1e3 * session_->network_delay_s().value_or(0.0))
       .add("connect_attempts", c.connect_attempts)
       .add("reconnects", c.reconnects)
+      .add("undecodable_reconnects", c.undecodable_reconnects)
+      .add("server_restarts", c.server_restarts)
+      .add("frames_before_server_info", c.frames_before_server_info)
       .add("queue_overflows", receiver_->overflows())
       .add("receive_errors", receiver_->receive_errors())
       .add("foreign_datagrams", foreign_datagrams_)

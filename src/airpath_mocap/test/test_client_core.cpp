@@ -3,9 +3,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 
 #include "airpath_mocap/client_core.hpp"
 #include "airpath_mocap/sim_motive_core.hpp"
+#include "mocap_test_util.hpp"
 
 namespace mocap = airpath::mocap;
 namespace natnet = airpath::mocap::natnet;
@@ -72,6 +74,125 @@ struct Link {
   std::vector<mocap::RigidBodyPose> bodies;
 };
 
+// A client and a simulated Motive that can be killed and started again with other settings,
+// in simulated time: the server's frames when due, the client's housekeeping every 50 ms (the
+// component's period), every datagram delivered at once. Multicast frames reach the client
+// whoever it is; unicast frames only while the server knows it.
+struct RestartLink {
+  struct Body {
+    mocap::RigidBodyPose pose;
+    natnet::Version version;  // the client's when it decoded the frame
+  };
+
+  RestartLink(mocap::SimMotiveSettings s, mocap::ClientSessionConfig c) : client(c) {
+    start(std::move(s), 0);
+  }
+
+  void start(mocap::SimMotiveSettings s, int64_t now) {
+    s.position_noise_m = 0.0;
+    s.orientation_noise_rad = 0.0;
+    sim = std::make_unique<mocap::MotiveSimulator>(s, now);
+    server = std::make_unique<mocap::MotiveServerSession>(*sim, 5.0);
+    next_k = 0;
+    started_ns = now;
+  }
+  // SIGKILL: no NAT_DISCONNECT, no last word.
+  void kill() {
+    server.reset();
+    sim.reset();
+  }
+
+  void deliver(std::vector<std::vector<uint8_t>>& to_server, int64_t now) {
+    for (size_t round = 0; round < 4 && !to_server.empty(); ++round) {
+      std::vector<mocap::MotiveServerSession::Reply> replies;
+      for (const auto& d : to_server) {
+        if (server) {
+          server->handle(d, kClient, now, replies);
+        }
+      }
+      to_server.clear();
+      for (const auto& r : replies) {
+        receive(r.bytes, now, to_server);
+      }
+    }
+  }
+
+  void receive(std::span<const uint8_t> bytes, int64_t now,
+               std::vector<std::vector<uint8_t>>& to_server) {
+    std::vector<mocap::RigidBodyPose> got;
+    client.handle(bytes, now, got, to_server);
+    for (const auto& b : got) {
+      bodies.push_back({b, client.version()});
+    }
+  }
+
+  // Sends the frame due at 'now' (ground truth: 'pose', standing still).
+  void send_frame(int64_t now) {
+    sim->add_ground_truth(now, pose, 0.0, 0.0);
+    natnet::FrameOfData f;
+    const bool made = sim->make_frame(next_k++, now, f);
+    const auto& clients = server->clients(now);
+    const bool reaches = sim->settings().multicast ||
+                         std::find(clients.begin(), clients.end(), kClient) != clients.end();
+    if (!made || !reaches) {
+      return;
+    }
+    std::vector<uint8_t> bytes;
+    natnet::encode_frame(f, sim->settings().version, bytes);
+    std::vector<std::vector<uint8_t>> out;
+    receive(bytes, now, out);
+    deliver(out, now);
+  }
+
+  // Runs the server's frames and the client's timer up to 'until'.
+  void run_until(int64_t until) {
+    for (;;) {
+      const int64_t frame_ns = sim ? sim->due_ns(next_k) : INT64_MAX;
+      const int64_t t = std::min(frame_ns, next_timer_ns);
+      if (t > until) {
+        return;
+      }
+      now_ns = t;
+      if (t == frame_ns) {
+        send_frame(t);
+      } else {
+        std::vector<std::vector<uint8_t>> out;
+        client.on_timer(t, out);
+        deliver(out, t);
+        next_timer_ns += 50 * kMs;
+      }
+    }
+  }
+
+  // The first body received at or after 't'.
+  const Body* first_body_after(int64_t t) const {
+    for (const auto& b : bodies) {
+      if (b.pose.arrival_ns >= t) {
+        return &b;
+      }
+    }
+    return nullptr;
+  }
+
+  ClientSession client;
+  std::unique_ptr<mocap::MotiveSimulator> sim;
+  std::unique_ptr<mocap::MotiveServerSession> server;
+  uint64_t next_k = 0;
+  int64_t started_ns = 0;
+  int64_t next_timer_ns = 0;
+  int64_t now_ns = 0;
+  mocap::Pose2 pose{1.5, -0.5, 2.0};
+  std::vector<Body> bodies;
+};
+
+mocap::SimMotiveSettings motive(natnet::Version v, bool multicast, double rate_hz = 120.0) {
+  mocap::SimMotiveSettings s;
+  s.version = v;
+  s.multicast = multicast;
+  s.rate_hz = rate_hz;
+  return s;
+}
+
 }  // namespace
 
 TEST(ClientSession, connects_with_retries_then_learns_version_names_and_rate) {
@@ -81,14 +202,14 @@ TEST(ClientSession, connects_with_retries_then_learns_version_names_and_rate) {
   ASSERT_EQ(out.size(), 1u);
   EXPECT_EQ(id_of(out[0]), natnet::MessageId::kConnect);
   out.clear();
-  link.client.on_timer(500 * kMs, out);  // before the retry period: nothing
+  link.client.on_timer(200 * kMs, out);  // before the retry period: nothing
   EXPECT_TRUE(out.empty());
-  link.client.on_timer(1000 * kMs, out);  // connect_retry_s = 1 s
+  link.client.on_timer(250 * kMs, out);  // connect_retry_s = 0.25 s
   ASSERT_EQ(out.size(), 1u);
   EXPECT_EQ(link.client.counters().connect_attempts, 2u);
   EXPECT_EQ(link.client.state(), ClientSession::State::kConnecting);
 
-  link.exchange(out, 1000 * kMs);  // server info -> model definition and FrameRate requests
+  link.exchange(out, 250 * kMs);  // server info -> model definition and FrameRate requests
   EXPECT_EQ(link.client.state(), ClientSession::State::kStreaming);
   EXPECT_EQ(link.client.version(), (natnet::Version{4, 1, 0, 0}));
   ASSERT_TRUE(link.client.server().has_value());
@@ -205,6 +326,7 @@ TEST(ClientSession, natnet_2_9_server_is_parsed_with_its_own_version) {
 TEST(ClientSession, unicast_sends_keepalives_and_echoes_and_reconnects_after_silence) {
   mocap::ClientSessionConfig c;
   c.unicast = true;
+  c.server_timeout_s = 3.0;  // no frames in this test: stay connected for the schedule
   Link link({}, c);
   link.connect();
   std::vector<std::vector<uint8_t>> out;
@@ -233,12 +355,295 @@ TEST(ClientSession, unicast_sends_keepalives_and_echoes_and_reconnects_after_sil
   link.client.on_timer(1100 * kMs, out);
   EXPECT_EQ(count(natnet::MessageId::kKeepAlive), 1);
   out.clear();
-  // No datagram for server_timeout_s = 3 s: connect again.
+  // No frame for server_timeout_s = 3 s (the echo answers do not count): connect again.
   link.client.on_timer(4 * kS, out);
   ASSERT_EQ(out.size(), 1u);
   EXPECT_EQ(id_of(out[0]), natnet::MessageId::kConnect);
   EXPECT_EQ(link.client.state(), ClientSession::State::kConnecting);
+  EXPECT_EQ(link.client.counters().connect_attempts, 2u);
+  // No frame ever came: asking again is no outage (reconnects counts those of a stream).
+  EXPECT_EQ(link.client.counters().reconnects, 0u);
+}
+
+// Motive killed and started again 0.3 s later streaming NatNet 3.0 instead of 4.1 to the
+// multicast group: its frames do not parse as 4.1, the third in a row makes the session
+// connect again, and the next frames decode as 3.0, with the new server's names and rate.
+TEST(ClientSession, server_restarted_with_another_version_is_connected_to_again_multicast) {
+  RestartLink link(motive({4, 1, 0, 0}, true), {});
+  link.run_until(2 * kS);
+  const auto& c = link.client.counters();
+  ASSERT_EQ(link.client.state(), ClientSession::State::kStreaming);
+  ASSERT_GT(c.frames, 230u);
+  ASSERT_TRUE(link.client.network_delay_s().has_value());  // echoes of the 4.1 server
+  const uint64_t frames_before = c.frames;
+
+  link.kill();
+  link.run_until(2300 * kMs);
+  EXPECT_EQ(link.client.state(), ClientSession::State::kStreaming);  // 0.3 s: not silent yet
+  auto s = motive({3, 0, 0, 0}, true, 360.0);
+  s.rigid_body_name = "kobuki_v3";
+  link.start(s, 2300 * kMs);
+  link.pose = {0.3, 0.7, -1.0};
+  link.run_until(3500 * kMs);
+
+  EXPECT_EQ(link.client.state(), ClientSession::State::kStreaming);
+  EXPECT_EQ(link.client.version(), (natnet::Version{3, 0, 0, 0}));
+  EXPECT_EQ(c.undecodable_reconnects, 1u);
+  EXPECT_EQ(c.reconnects, 0u);
+  EXPECT_EQ(c.server_restarts, 0u);
+  EXPECT_EQ(c.decode_errors_total(), static_cast<uint64_t>(ClientSession::kUndecodableRun));
+  // The new numbering (from 1000 again) is neither a gap nor out of order.
+  EXPECT_EQ(c.frames_missing, 0u);
+  EXPECT_EQ(c.gap_events, 0u);
+  EXPECT_EQ(c.out_of_order, 0u);
+  EXPECT_GT(c.frames - frames_before, 400u);  // 1.2 s at 360 Hz
+  // Names and rate asked again, of the new server.
+  EXPECT_EQ(link.server->counters().model_requests, 1u);
+  EXPECT_EQ(link.client.name_of(1), "kobuki_v3");
+  EXPECT_FLOAT_EQ(link.client.frame_rate_hz(), 360.0F);
+
+  const RestartLink::Body* b = link.first_body_after(2300 * kMs);
+  ASSERT_NE(b, nullptr);
+  EXPECT_EQ(b->version, (natnet::Version{3, 0, 0, 0}));
+  EXPECT_EQ(b->pose.name, "kobuki_v3");
+  EXPECT_NEAR(b->pose.position_m[0], 0.3, 1e-6);
+  EXPECT_NEAR(b->pose.position_m[1], 0.7, 1e-6);
+  EXPECT_NEAR(mocap::yaw_of(b->pose.orientation_xyzw), -1.0, 1e-6);
+  const double up_to_body_ms = 1e-6 * static_cast<double>(b->pose.arrival_ns - 2300 * kMs);
+  std::printf("multicast 4.1 -> 3.0 at 360 Hz: first body %.1f ms after the new server is up\n",
+              up_to_body_ms);
+  // Three undecodable frames, a handshake, and the fourth frame decodes: 3 periods of 2.8 ms.
+  EXPECT_LT(up_to_body_ms, 15.0);
+  for (const auto& body : link.bodies) {
+    if (body.pose.arrival_ns >= 2300 * kMs) {
+      EXPECT_EQ(body.version, (natnet::Version{3, 0, 0, 0}));
+    }
+  }
+}
+
+// The same restart with unicast: the new server takes no keep-alive from a client it does not
+// know and sends it nothing, so the client goes silent-timeout and connects again.
+TEST(ClientSession, server_restarted_with_another_version_is_connected_to_again_unicast) {
+  mocap::ClientSessionConfig c;
+  c.unicast = true;
+  RestartLink link(motive({4, 1, 0, 0}, false), c);
+  link.run_until(2 * kS);
+  ASSERT_GT(link.client.counters().frames, 230u);
+  const int64_t last_frame_ns = link.bodies.back().pose.arrival_ns;
+  link.kill();
+  link.run_until(2300 * kMs);
+  link.start(motive({3, 0, 0, 0}, false), 2300 * kMs);
+  link.run_until(last_frame_ns + static_cast<int64_t>(c.server_timeout_s * 1e9) - 10 * kMs);
+  EXPECT_TRUE(link.server->clients(link.now_ns).empty());  // keep-alives did not register it
+  EXPECT_EQ(link.client.counters().frames_before_server_info, 0u);
+  link.run_until(3500 * kMs);
+
+  const auto& k = link.client.counters();
+  EXPECT_EQ(k.reconnects, 1u);
+  EXPECT_EQ(k.undecodable_reconnects, 0u);
+  EXPECT_EQ(k.decode_errors_total(), 0u);
+  EXPECT_EQ(link.client.version(), (natnet::Version{3, 0, 0, 0}));
+  EXPECT_EQ(link.server->counters().connects, 1u);
+  const RestartLink::Body* b = link.first_body_after(2300 * kMs);
+  ASSERT_NE(b, nullptr);
+  EXPECT_EQ(b->version, (natnet::Version{3, 0, 0, 0}));
+  const double silent_ms = 1e-6 * static_cast<double>(b->pose.arrival_ns - last_frame_ns);
+  const double up_ms = 1e-6 * static_cast<double>(b->pose.arrival_ns - 2300 * kMs);
+  std::printf("unicast 4.1 -> 3.0 at 120 Hz: first body %.1f ms after the new server is up, "
+              "%.1f ms after the last frame of the old one\n",
+              up_ms, silent_ms);
+  // server_timeout_s + one housekeeping period + one frame period.
+  EXPECT_LE(silent_ms, 1e3 * c.server_timeout_s + 50.0 + 8.4);
+}
+
+// Real captures: a Motive 1.9 (NatNet 2.9) replaced by a Motive 1.7.2 (NatNet 2.7).
+TEST(ClientSession, real_natnet_2_9_server_replaced_by_a_2_7_one_is_decoded_with_2_7) {
+  using mocap::test::read_fixture;
+  ClientSession client{mocap::ClientSessionConfig{}};
+  std::vector<std::vector<uint8_t>> out;
+  std::vector<mocap::RigidBodyPose> bodies;
+  client.on_timer(0, out);
+  ASSERT_FALSE(client.handle(read_fixture("frame-motive-1.9.0-000.bin"), kMs, bodies, out));
+  ASSERT_EQ(client.version(), (natnet::Version{2, 9, 0, 0}));
+  ASSERT_FALSE(client.handle(read_fixture("frame-motive-1.9.0-001.bin"), 8 * kMs, bodies, out));
+  ASSERT_FALSE(client.handle(read_fixture("frame-motive-1.9.0-002.bin"), 16 * kMs, bodies, out));
+  ASSERT_EQ(bodies.size(), 2u);
+  EXPECT_EQ(bodies[1].id, 2);
+
+  // One 2.7 frame is only counted; the second and third in a row start over.
+  out.clear();
+  const auto f1 = read_fixture("frame-motive-1.7.2-001.bin");
+  const auto f2 = read_fixture("frame-motive-1.7.2-002.bin");
+  EXPECT_TRUE(client.handle(f1, 500 * kMs, bodies, out));
+  EXPECT_TRUE(client.handle(f2, 508 * kMs, bodies, out));
+  EXPECT_EQ(client.state(), ClientSession::State::kStreaming);
+  EXPECT_TRUE(client.handle(f1, 516 * kMs, bodies, out));
+  EXPECT_EQ(client.state(), ClientSession::State::kConnecting);
+  EXPECT_EQ(client.counters().undecodable_reconnects, 1u);
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_EQ(id_of(out[0]), natnet::MessageId::kConnect);  // at once, not at the next timer
+  EXPECT_FALSE(client.handle(f2, 520 * kMs, bodies, out));  // dropped: no version yet
+  EXPECT_EQ(client.counters().frames_before_server_info, 1u);
+
+  ASSERT_FALSE(client.handle(read_fixture("frame-motive-1.7.2-000.bin"), 521 * kMs, bodies, out));
+  EXPECT_EQ(client.version(), (natnet::Version{2, 7, 0, 0}));
+  bodies.clear();
+  ASSERT_FALSE(client.handle(f1, 524 * kMs, bodies, out));
+  ASSERT_FALSE(client.handle(f2, 532 * kMs, bodies, out));
+  ASSERT_EQ(bodies.size(), 2u);
+  EXPECT_EQ(bodies[0].id, 1);
+  EXPECT_EQ(bodies[0].frame_number, 411213u);
+  // Motive (0.00602, 0.09581, -1.4076), Y up -> map (x, -z, y).
+  EXPECT_NEAR(bodies[0].position_m[0], 0.00602, 1e-5);
+  EXPECT_NEAR(bodies[0].position_m[1], 1.4076, 1e-5);
+  EXPECT_NEAR(bodies[0].position_m[2], 0.09581, 1e-5);
+  // 11823218 -> 411213 is a new numbering, not a jump back.
+  EXPECT_EQ(client.counters().frame_number_resets, 0u);
+  EXPECT_EQ(client.counters().out_of_order, 0u);
+}
+
+TEST(ClientSession, one_or_two_corrupt_frames_are_counted_three_in_a_row_start_over) {
+  RestartLink link(motive({4, 1, 0, 0}, true), {});
+  link.run_until(1 * kS);
+  natnet::FrameOfData f;
+  ASSERT_TRUE(link.sim->make_frame(link.next_k, link.now_ns, f));
+  std::vector<uint8_t> bad;
+  natnet::encode_frame(f, {4, 1, 0, 0}, bad);
+  bad.back() = 9;  // end tag
+  std::vector<std::vector<uint8_t>> out;
+  std::vector<mocap::RigidBodyPose> none;
+  auto corrupt = [&] { return link.client.handle(bad, link.now_ns, none, out); };
+  EXPECT_TRUE(corrupt());
+  link.run_until(1100 * kMs);  // good frames between
+  EXPECT_TRUE(corrupt());
+  EXPECT_TRUE(corrupt());
+  link.run_until(1200 * kMs);
+  const auto& c = link.client.counters();
+  EXPECT_EQ(c.decode_errors_total(), 3u);
+  EXPECT_EQ(c.undecodable_reconnects, 0u);
+  EXPECT_EQ(link.client.state(), ClientSession::State::kStreaming);
+  EXPECT_TRUE(out.empty());
+
+  for (int i = 0; i < ClientSession::kUndecodableRun; ++i) {
+    EXPECT_TRUE(corrupt());
+  }
+  EXPECT_EQ(c.undecodable_reconnects, 1u);
+  EXPECT_EQ(link.client.state(), ClientSession::State::kConnecting);
+  link.deliver(out, link.now_ns);
+  EXPECT_EQ(link.client.state(), ClientSession::State::kStreaming);
+  EXPECT_EQ(link.client.handshakes(), 2u);
+}
+
+// Motive restarted with the same version: its numbers start over, a little below the last
+// ones (a short run) or far below (a long run); either way the session starts over at once.
+TEST(ClientSession, frame_numbers_starting_over_start_the_session_over_and_clear_continuity) {
+  for (const bool long_run : {false, true}) {
+    SCOPED_TRACE(long_run ? "long run" : "short run");
+    RestartLink link(motive({4, 1, 0, 0}, true), {});
+    link.run_until(long_run ? 10 * kS : 2 * kS);  // last frame number 2200 or 1240
+    const auto& c = link.client.counters();
+    const uint64_t frames = c.frames;
+    link.kill();
+    link.start(motive({4, 1, 0, 0}, true), link.now_ns + 100 * kMs);
+    link.run_until(link.started_ns + 5 * kMs);  // frame 1000
+    EXPECT_EQ(c.frame_number_resets, long_run ? 1u : 0u);
+    link.run_until(link.started_ns + 1 * kS);
+    EXPECT_EQ(c.server_restarts, 1u);
+    EXPECT_EQ(c.frame_number_resets, 1u);
+    EXPECT_EQ(c.reconnects, 0u);
+    EXPECT_EQ(c.out_of_order, long_run ? 0u : ClientSession::kOlderRun - 1u);
+    EXPECT_EQ(c.frames_missing, 0u);
+    EXPECT_EQ(c.gap_events, 0u);
+    EXPECT_EQ(link.server->counters().connects, 1u);
+    EXPECT_EQ(link.server->counters().model_requests, 1u);  // names asked again
+    EXPECT_EQ(link.client.state(), ClientSession::State::kStreaming);
+    EXPECT_GE(c.frames - frames, 115u);
+    const RestartLink::Body* b = link.first_body_after(link.started_ns);
+    ASSERT_NE(b, nullptr);
+    std::printf("%s, same version: first body %.1f ms after the new server is up\n",
+                long_run ? "frame numbers far back" : "frame numbers a little back",
+                1e-6 * static_cast<double>(b->pose.arrival_ns - link.started_ns));
+    EXPECT_LT(b->pose.arrival_ns - link.started_ns, 5 * 8400 * 1000);  // 5 frame periods
+  }
+}
+
+TEST(ClientSession, silence_of_server_timeout_s_starts_over_and_retries_every_connect_retry_s) {
+  mocap::ClientSessionConfig cfg;
+  RestartLink link(motive({4, 1, 0, 0}, true), cfg);
+  link.run_until(1 * kS);
+  const int64_t last = link.bodies.back().pose.arrival_ns;
+  link.kill();
+  std::vector<std::vector<uint8_t>> out;
+  const int64_t timeout = static_cast<int64_t>(cfg.server_timeout_s * 1e9);
+  link.client.on_timer(last + timeout, out);
+  EXPECT_EQ(link.client.state(), ClientSession::State::kStreaming);
+  out.clear();
+  link.client.on_timer(last + timeout + 1, out);
+  EXPECT_EQ(link.client.state(), ClientSession::State::kConnecting);
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_EQ(id_of(out[0]), natnet::MessageId::kConnect);
   EXPECT_EQ(link.client.counters().reconnects, 1u);
+  EXPECT_EQ(link.client.last_reconnect(), ClientSession::Reconnect::kSilence);
+  // Stale knowledge is gone: names, clock probes, rate, version.
+  EXPECT_FALSE(link.client.has_model_definitions());
+  EXPECT_EQ(link.client.name_of(1), "rigid_body_1");
+  EXPECT_FALSE(link.client.network_delay_s().has_value());
+  EXPECT_EQ(link.client.frame_rate_hz(), 0.0);
+  EXPECT_FALSE(link.client.version().known());
+  const int64_t retry = static_cast<int64_t>(cfg.connect_retry_s * 1e9);
+  out.clear();
+  link.client.on_timer(last + timeout + retry, out);
+  EXPECT_TRUE(out.empty());
+  link.client.on_timer(last + timeout + 1 + retry, out);
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_EQ(id_of(out[0]), natnet::MessageId::kConnect);
+  EXPECT_EQ(link.client.counters().reconnects, 1u);  // one outage, however many attempts
+}
+
+// A live Motive that stops streaming for 2 s (a dropout): the session asks again every
+// timeout, counts one outage, and takes the first frame after the dropout.
+TEST(ClientSession, a_long_dropout_of_a_live_server_is_one_reconnect_and_no_frame_lost_after) {
+  auto s = motive({4, 1, 0, 0}, false);
+  s.dropout_s = 2.0;
+  s.dropout_start_s = 1.0;
+  mocap::ClientSessionConfig c;
+  c.unicast = true;
+  RestartLink link(s, c);
+  link.run_until(4 * kS);
+  const auto& k = link.client.counters();
+  EXPECT_EQ(k.reconnects, 1u);
+  EXPECT_GE(link.client.handshakes(), 4u);  // every 0.5 s without a frame
+  EXPECT_EQ(k.frames_before_server_info, 0u);
+  EXPECT_EQ(link.client.state(), ClientSession::State::kStreaming);
+  const RestartLink::Body* b = link.first_body_after(1100 * kMs);
+  ASSERT_NE(b, nullptr);
+  EXPECT_EQ(b->pose.arrival_ns, 3 * kS);  // the first frame due after the dropout
+  EXPECT_EQ(b->pose.name, "kobuki");
+}
+
+// A forced version stays forced: frames keep flowing while connecting again, and frames that
+// do not decode with it do not make the session connect again (it would not help).
+TEST(ClientSession, a_forced_version_is_kept_across_a_restart) {
+  mocap::ClientSessionConfig cfg;
+  cfg.forced_version = {4, 1, 0, 0};
+  RestartLink link(motive({4, 1, 0, 0}, true), cfg);
+  link.run_until(10 * kS);
+  link.kill();
+  link.start(motive({4, 1, 0, 0}, true), link.now_ns + 100 * kMs);
+  const size_t before = link.bodies.size();
+  link.run_until(link.started_ns + 500 * kMs);
+  const auto& c = link.client.counters();
+  EXPECT_EQ(c.server_restarts, 1u);
+  EXPECT_EQ(c.frames_before_server_info, 0u);  // the first new frame was published
+  EXPECT_EQ(link.bodies[before].pose.frame_number, 1000u);
+  EXPECT_EQ(link.client.version(), (natnet::Version{4, 1, 0, 0}));
+
+  link.kill();
+  link.start(motive({3, 0, 0, 0}, true), link.now_ns + 100 * kMs);
+  link.run_until(link.started_ns + 200 * kMs);
+  EXPECT_EQ(link.client.version(), (natnet::Version{4, 1, 0, 0}));
+  EXPECT_EQ(c.undecodable_reconnects, 0u);
+  EXPECT_GT(c.decode_errors_total(), 20u);
 }
 
 TEST(MotiveServerSession, forgets_unicast_clients_that_stop_sending_keepalives) {

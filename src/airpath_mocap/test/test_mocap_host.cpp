@@ -1,12 +1,20 @@
 // Copyright 2026 airpath developers. Apache-2.0.
 // The NatNet client and the simulated Motive as components in one host, over real UDP on a
 // loopback address of this test alone: every frame sent arrives, in order, with the right pose.
+// Then Motive goes away and comes back with another NatNet version: the client finds it.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
 #include <map>
+#include <memory>
+#include <mutex>
 #include <set>
+#include <sstream>
 #include <thread>
 
 #include "system_world.hpp"
@@ -137,6 +145,163 @@ void stream_and_check(const Case& c) {
   EXPECT_EQ(diag["sim_motive"].at("send_failures"), "0");
 }
 
+// What the process writes to stderr (the loggers' sink) while alive; echoed when it ends.
+class StderrCapture {
+ public:
+  StderrCapture() {
+    char path[] = "/tmp/airpath_mocap_logXXXXXX";
+    fd_ = ::mkstemp(path);
+    path_ = path;
+    std::fflush(stderr);
+    saved_ = ::dup(2);
+    ::dup2(fd_, 2);
+  }
+  StderrCapture(const StderrCapture&) = delete;
+  StderrCapture& operator=(const StderrCapture&) = delete;
+  ~StderrCapture() {
+    const std::string t = text();
+    ::dup2(saved_, 2);
+    ::close(saved_);
+    ::close(fd_);
+    std::remove(path_.c_str());
+    std::fputs(t.c_str(), stderr);
+  }
+  std::string text() const {
+    std::fflush(stderr);
+    std::ifstream in(path_);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+  }
+
+ private:
+  int fd_ = -1;
+  int saved_ = -1;
+  std::string path_;
+};
+
+// The line of 'text' that contains 'what' ("" when none).
+std::string line_with(const std::string& text, const std::string& what) {
+  const size_t at = text.find(what);
+  if (at == std::string::npos) {
+    return "";
+  }
+  const size_t begin = text.rfind('\n', at);
+  const size_t end = text.find('\n', at);
+  return text.substr(begin == std::string::npos ? 0 : begin + 1,
+                     end == std::string::npos ? std::string::npos : end - begin - 1);
+}
+
+// Motive killed mid-stream (its process gone: not a word to the client) and started again
+// 0.3 s later with NatNet 3.0 instead of 4.1; the client lives on in its own host.
+void restart_with_another_version(const char* transport, int salt, const std::string& cause) {
+  const int domain = mocap::test::test_domain_id();
+  const std::string addr = mocap::test::test_loopback_address(salt);
+  const int data_port = 20000 + static_cast<int>(getpid() % 20000) + salt;
+  TestWorld world(domain);
+  core::QosSpec all = core::qos_profile("sensor");
+  all.depth = 4000;
+  std::mutex mutex;
+  struct Got {
+    int64_t arrival_ns;
+    uint64_t frame;
+    std::string name;
+  };
+  std::vector<Got> got;
+  core::Reader<msg::MocapRigidBody> bodies(
+      world.participant(), "mocap/rigid_body", all, world.executor(), world.strand(),
+      [&](const msg::MocapRigidBody& m, const dds_sample_info_t&) {
+        std::lock_guard lock(mutex);
+        got.push_back({world.clock().now_ns(), m.frame_number, m.name});
+      });
+  core::Reader<msg::Diagnostics> diagnostics(world.participant(), "diagnostics",
+                                             core::qos_profile("state"));
+  world.start();
+  StderrCapture log;
+
+  const std::string common = "local_address: " + addr + ", transport: " + transport +
+                             ", data_port: " + std::to_string(data_port) +
+                             ", diagnostics_period_s: 0.25";
+  auto motive = [&](const std::string& version, const std::string& name) {
+    core::ProcessSpec spec;
+    spec.name = "motive";
+    spec.domain_id = domain;
+    spec.instances.push_back(instance("sim_motive", "airpath_mocap::SimMotive",
+                                      "{" + common + ", natnet_version: '" + version +
+                                          "', rigid_body_name: " + name +
+                                          ", tracking_loss_rate_hz: 0}"));
+    return std::make_unique<HostThread>(spec);
+  };
+  core::ProcessSpec client;
+  client.name = "robot";
+  client.domain_id = domain;
+  client.instances.push_back(instance("natnet_client", "airpath_mocap::NatnetClient",
+                                      "{" + common + ", server_address: " + addr + "}"));
+  HostThread client_host(client);
+  auto server = motive("4.1", "kobuki");
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  server.reset();
+  const int64_t killed_ns = world.clock().now_ns();
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  const int64_t up_ns = world.clock().now_ns();
+  server = motive("3.0", "kobuki_v3");
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  std::map<std::string, std::string> diag;
+  diagnostics.read([&](const msg::Diagnostics& d, const dds_sample_info_t&) {
+    if (std::string(d.name) == "natnet_client") {
+      for (uint32_t i = 0; i < d.values._length; ++i) {
+        diag[d.values._buffer[i].key] = d.values._buffer[i].value;
+      }
+    }
+  });
+  server.reset();
+  EXPECT_EQ(client_host.stop(), 0);
+  world.stop();
+
+  std::vector<Got> before, after;
+  for (const auto& g : got) {
+    (g.arrival_ns < killed_ns ? before : after).push_back(g);
+  }
+  ASSERT_GT(before.size(), 60u);
+  ASSERT_GT(after.size(), 60u);
+  for (const auto& g : after) {
+    EXPECT_EQ(g.name, "kobuki_v3");  // from the new server's model definitions
+  }
+  const double up_to_body_ms = 1e-6 * static_cast<double>(after.front().arrival_ns - up_ns);
+  const double outage_ms =
+      1e-6 * static_cast<double>(after.front().arrival_ns - before.back().arrival_ns);
+  std::printf("%s, Motive 4.1 killed, 3.0 up 0.3 s later: first body %.0f ms after its host "
+              "was started, %.0f ms without bodies\n",
+              transport, up_to_body_ms, outage_ms);
+  // Under the follower's 1 s of dead reckoning with room for a loaded machine: the new host's
+  // start-up (participant, sockets) is in it too.
+  EXPECT_LT(up_to_body_ms, 1000.0);
+  // The new numbering is one stream: every frame once, none missing.
+  std::set<uint64_t> frames;
+  for (const auto& g : after) {
+    frames.insert(g.frame);
+  }
+  EXPECT_EQ(frames.size(), after.size());
+  EXPECT_EQ(*frames.rbegin() - *frames.begin() + 1, frames.size());
+
+  EXPECT_EQ(diag["state"], "streaming");
+  EXPECT_EQ(diag["natnet_version"], "3.0.0.0");
+  EXPECT_EQ(diag["frames_missing"], "0");
+  EXPECT_EQ(diag["out_of_order"], "0");
+  const std::string text = log.text();
+  const std::string server_name = addr + ":1510";
+  EXPECT_NE(line_with(text, "NatNet server " + server_name + " " + cause + ": connecting again"),
+            "")
+      << text;
+  EXPECT_NE(
+      line_with(text, "NatNet server " + server_name +
+                          " restarted: NatNet 3.0 (was 4.1), streaming again"),
+      "")
+      << text;
+  EXPECT_NE(line_with(text, "connected to Motive 3.1.0.0, NatNet 4.1.0.0"), "") << text;
+  EXPECT_EQ(line_with(text, "connected to Motive 3.1.0.0, NatNet 3.0"), "") << text;
+}
+
 }  // namespace
 
 TEST(MocapHost, client_receives_every_frame_of_the_simulator_unicast_120_hz_natnet_4_1) {
@@ -149,4 +314,15 @@ TEST(MocapHost, client_receives_every_frame_of_the_simulator_unicast_360_hz_natn
 
 TEST(MocapHost, client_receives_every_frame_of_the_simulator_multicast_on_loopback_natnet_2_9) {
   stream_and_check({"2.9", 120.0, "multicast", 5});
+}
+
+// Unicast: the new Motive sends nothing to a client it does not know (keep-alives do not
+// register one): the client goes silent-timeout and connects again.
+TEST(MocapHost, motive_restarted_with_natnet_3_0_unicast_client_connects_again_after_silence) {
+  restart_with_another_version("unicast", 7, "silent for 0.5 s");
+}
+
+// Multicast: the new Motive's frames reach the client at once and do not parse as 4.1.
+TEST(MocapHost, motive_restarted_with_natnet_3_0_multicast_client_connects_again_at_once) {
+  restart_with_another_version("multicast", 8, "frames do not decode as NatNet 4.1");
 }

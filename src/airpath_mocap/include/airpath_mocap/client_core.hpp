@@ -23,10 +23,14 @@ struct ClientSessionConfig {
   /// Unicast: frames come to the command socket and the server needs keep-alives.
   bool unicast = false;
   bool request_model_definitions = true;
-  double connect_retry_s = 1.0;     ///< connect again after this long without server info
+  /// Fast defaults, because a restarted Motive must be streaming to the robot again well within
+  /// the 1 s the follower dead-reckons on odometry: at 120-360 Hz, 0.5 s without a frame is 60+
+  /// missed frames (no reordering or jitter does that), and a NAT_CONNECT is one 4-byte datagram,
+  /// so asking four times a second costs nothing while Motive is away.
+  double connect_retry_s = 0.25;    ///< connect again after this long without server info
   double keepalive_period_s = 1.0;  ///< unicast keep-alive period (SDK samples: <= 2 s)
   double echo_period_s = 1.0;       ///< clock probe period for NatNet >= 3.0 (0: off)
-  double server_timeout_s = 3.0;    ///< silence after which the session connects again
+  double server_timeout_s = 0.5;    ///< no frame this long while streaming: connect again
   AxisMap axes;                     ///< motive -> map
 };
 
@@ -49,12 +53,18 @@ struct ClientCounters {
   uint64_t frames_missing = 0;             ///< frame numbers skipped (sum of gaps)
   uint64_t gap_events = 0;                 ///< times a gap was seen
   uint64_t out_of_order = 0;               ///< older or repeated frame numbers (not published)
-  uint64_t frame_number_resets = 0;        ///< big backward jump: server restarted or looped
-  uint64_t frames_before_server_info = 0;  ///< dropped: no version to parse them with
+  uint64_t frame_number_resets = 0;        ///< numbers started over: server restarted or looped
+  /// Dropped: no version to parse them with (before server info, or while connecting again).
+  uint64_t frames_before_server_info = 0;
   uint64_t bodies_published = 0;
   uint64_t bodies_untracked = 0;  ///< tracking-valid false: not published
   uint64_t connect_attempts = 0;
-  uint64_t reconnects = 0;  ///< server went silent while streaming
+  /// Outages after which the session connected again, by cause (one per outage, however many
+  /// handshakes it took): no frame for server_timeout_s, frames that stopped decoding (another
+  /// NatNet version), frame numbers that started over (Motive restarted).
+  uint64_t reconnects = 0;
+  uint64_t undecodable_reconnects = 0;
+  uint64_t server_restarts = 0;
   uint64_t server_infos = 0;
   uint64_t model_definitions = 0;
   uint64_t unknown_messages = 0;
@@ -70,11 +80,26 @@ struct ClientCounters {
 /// keep-alive and clock probing, latency from the camera time stamps, and the conversion of
 /// tracked rigid bodies to the map frame.
 ///
+/// While streaming, the session connects again (handshake, names, frame rate and clock probes
+/// from scratch) when no frame came for server_timeout_s, when kUndecodableRun frames in a row
+/// do not decode with the server's version (Motive restarted with another NatNet version), or
+/// when the frame numbers start over (Motive restarted). Until the new server info, frames are
+/// dropped (counted in frames_before_server_info) unless the version is forced.
+///
 /// The owner sends what on_timer() and handle() ask for to the server's command port, feeds
 /// every received datagram to handle(), and calls on_timer() periodically.
 class ClientSession {
  public:
   enum class State { kConnecting, kStreaming };
+  /// Why a streaming session connects again.
+  enum class Reconnect { kNone, kSilence, kUndecodable, kFrameNumberReset };
+
+  /// Frames in a row that fail to decode before the session connects again: one corrupt
+  /// datagram is only counted; three is 25 ms at 120 Hz.
+  static constexpr int kUndecodableRun = 3;
+  /// Frames in a row older than the last one that mean the numbers started over, however
+  /// small the jump back (reordering on a LAN swaps neighbours, never delays three in a row).
+  static constexpr int kOlderRun = 3;
 
   explicit ClientSession(ClientSessionConfig config);
 
@@ -83,8 +108,8 @@ class ClientSession {
   void on_timer(int64_t now_ns, std::vector<std::vector<uint8_t>>& to_server);
 
   /// Handles one datagram that arrived at 'arrival_ns'; appends the frame's tracked rigid
-  /// bodies to 'bodies' and any requests it triggers to 'to_server'. Returns the decode error
-  /// (kind kNone when the datagram was fine).
+  /// bodies to 'bodies' and any requests it triggers to 'to_server' (a NAT_CONNECT when the
+  /// session starts over). Returns the decode error (kind kNone when the datagram was fine).
   natnet::DecodeError handle(std::span<const uint8_t> datagram, int64_t arrival_ns,
                              std::vector<RigidBodyPose>& bodies,
                              std::vector<std::vector<uint8_t>>& to_server);
@@ -93,8 +118,10 @@ class ClientSession {
   static std::vector<uint8_t> disconnect_message();
 
   State state() const { return state_; }
-  /// The version frames are parsed with (0.0 before server info unless forced).
+  /// The version frames are parsed with: the forced one, else the server's while streaming
+  /// (0.0 while connecting).
   natnet::Version version() const;
+  /// The last server info (kept while connecting again).
   const std::optional<natnet::ServerInfo>& server() const { return server_; }
   const ClientCounters& counters() const { return counters_; }
   /// The server's camera rate from the FrameRate request, 0 until answered.
@@ -110,12 +137,21 @@ class ClientSession {
   const natnet::DecodeError& last_error() const { return last_error_; }
   /// The last NAT_MESSAGESTRING text.
   const std::string& last_message() const { return last_message_; }
+  /// Why the session last started over (kNone: it never did).
+  Reconnect last_reconnect() const { return last_reconnect_; }
+  /// Completed handshakes (server info received while connecting).
+  uint64_t handshakes() const { return handshakes_; }
+  /// Frames decoded in order since the last completed handshake.
+  uint64_t frames_since_handshake() const { return frames_since_handshake_; }
 
  private:
-  void handle_frame(std::span<const uint8_t> datagram, int64_t arrival_ns,
-                    std::vector<RigidBodyPose>& bodies,
-                    std::vector<std::vector<uint8_t>>& to_server);
+  natnet::DecodeError handle_frame(std::span<const uint8_t> datagram, int64_t arrival_ns,
+                                   std::vector<RigidBodyPose>& bodies,
+                                   std::vector<std::vector<uint8_t>>& to_server);
   void request_model_definitions(int64_t now_ns, std::vector<std::vector<uint8_t>>& to_server);
+  void connect(int64_t now_ns, std::vector<std::vector<uint8_t>>& to_server);
+  /// Forgets what the session knew of the server and connects again at once.
+  void start_over(Reconnect cause, int64_t now_ns, std::vector<std::vector<uint8_t>>& to_server);
   natnet::DecodeError reject(natnet::DecodeError e);
 
   ClientSessionConfig config_;
@@ -130,7 +166,13 @@ class ClientSession {
   double frame_rate_hz_ = 0.0;
   bool have_last_frame_ = false;
   int32_t last_frame_number_ = 0;
-  int64_t last_rx_ns_ = 0;
+  int64_t last_frame_ns_ = 0;      // last frame in order, or the handshake
+  int64_t last_handshake_ns_ = 0;
+  int undecodable_run_ = 0;
+  int older_run_ = 0;
+  Reconnect last_reconnect_ = Reconnect::kNone;
+  uint64_t handshakes_ = 0;
+  uint64_t frames_since_handshake_ = 0;
   int64_t next_connect_ns_ = 0;
   int64_t next_keepalive_ns_ = 0;
   int64_t next_echo_ns_ = 0;

@@ -21,7 +21,9 @@ class DiagnosticsPublisher;
 /// MocapRigidBody per tracked rigid body per frame on `mocap/rigid_body` (profile `sensor`:
 /// best effort, keep last 1 per rigid body id), converted once to the Z-up map frame.
 /// Untracked bodies are not published. Drops, frame-number gaps and rejected datagrams go to
-/// `diagnostics`.
+/// `diagnostics`. A restarted Motive (silent for server_timeout_s, frames that stop decoding
+/// with the old NatNet version, frame numbers that start over) is connected to again by
+/// itself, with one warning when the session starts over and one line when it streams again.
 ///
 /// Lifecycle: configure opens and binds the sockets (DeviceError if it cannot); activate
 /// starts the receive thread and the connect handshake; deactivate sends NAT_DISCONNECT
@@ -38,10 +40,10 @@ class NatnetClient : public core::Component {
     uint32_t data_port = 1511;
     std::string natnet_version;   ///< "" learns it from the server, else e.g. "3.1"
     std::string axes = "x,-z,y";  ///< map axes from Motive's (Y-up default)
-    double connect_retry_s = 1.0;
+    double connect_retry_s = 0.25;  ///< fast: see ClientSessionConfig
     double keepalive_period_s = 1.0;
     double echo_period_s = 1.0;
-    double server_timeout_s = 3.0;
+    double server_timeout_s = 0.5;  ///< 60+ frames at 120-360 Hz, half the follower's 1 s
     bool request_model_definitions = true;
     int32_t receive_buffer_bytes = 1 << 20;
     double diagnostics_period_s = 1.0;
@@ -57,10 +59,12 @@ class NatnetClient : public core::Component {
       a("data_port", data_port, "", "port the frames are sent to (multicast)");
       a("natnet_version", natnet_version, "", "force a NatNet version (\"\": from server info)");
       a("axes", axes, "", "source of map x,y,z in Motive axes (x,-z,y: Motive Y up)");
-      a("connect_retry_s", connect_retry_s, "s", "connect again after this long without answer");
+      a("connect_retry_s", connect_retry_s, "s",
+        "connect again after this long without server info (a NAT_CONNECT is 4 bytes)");
       a("keepalive_period_s", keepalive_period_s, "s", "unicast keep-alive period");
       a("echo_period_s", echo_period_s, "s", "clock probe period for NatNet >= 3 (0: off)");
-      a("server_timeout_s", server_timeout_s, "s", "reconnect after this long without data");
+      a("server_timeout_s", server_timeout_s, "s",
+        "connect again after this long without a frame (Motive restarted or gone)");
       a("request_model_definitions", request_model_definitions, "",
         "ask for the model definitions (rigid body names)");
       a("receive_buffer_bytes", receive_buffer_bytes, "B", "socket receive buffer to request");
@@ -83,6 +87,9 @@ class NatnetClient : public core::Component {
   void on_datagrams();
   void on_timer();
   void send(const std::vector<std::vector<uint8_t>>& datagrams);
+  /// Logs the session's handshakes: the first connect, a restart, the server back again.
+  void log_state_change();
+  void warn_transport_mismatch();
   void publish_diagnostics();
 
   core::Context* ctx_ = nullptr;
@@ -108,6 +115,8 @@ class NatnetClient : public core::Component {
   uint64_t problems_at_last_report_ = 0;
   int64_t last_report_ns_ = 0;
   ClientSession::State last_state_ = ClientSession::State::kConnecting;
+  std::optional<natnet::Version> server_version_;  // of the stream (none: never connected)
+  bool restart_announced_ = false;  // "connecting again" said, "streaming again" not yet
 };
 
 }  // namespace airpath::mocap
