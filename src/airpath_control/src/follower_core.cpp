@@ -52,6 +52,8 @@ void FollowerSettings::validate() const {
   }
   positive(align_w_max_rad_s, "align_w_max_rad_s");
   non_negative(dead_reckoning_max_s, "dead_reckoning_max_s");
+  non_negative(pose_jump_m, "pose_jump_m");
+  non_negative(pose_jump_rad, "pose_jump_rad");
   limits.validate();
   params.validate();
   follow.validate();
@@ -77,6 +79,8 @@ Settings FollowerCore::settings() const {
                {"goal_tolerance_m", number_text(s.goal_tolerance_m)},
                {"align_heading_rad", number_text(s.align_heading_rad)},
                {"dead_reckoning_max_s", number_text(s.dead_reckoning_max_s)},
+               {"pose_jump_m", number_text(s.pose_jump_m)},
+               {"pose_jump_rad", number_text(s.pose_jump_rad)},
                {"v_max_m_s", number_text(s.limits.v_max_m_s)},
                {"w_max_rad_s", number_text(s.limits.w_max_rad_s)},
                {"a_accel_m_s2", number_text(s.limits.accel.linear_accel_m_s2)},
@@ -130,6 +134,24 @@ void FollowerCore::on_pose(const Pose2& pose, int64_t stamp_ns, bool dead_reckon
   }
   if (pose_ && stamp_ns < pose_ns_) {
     return;  // older than what we have
+  }
+  const bool has_work = settings_.follow_mode || ref_.has_value();
+  if (pose_ && has_work && state_ != FollowerState::kStopped &&
+      state_ != FollowerState::kFinished) {
+    const double dt_s = static_cast<double>(stamp_ns - pose_ns_) * 1e-9;
+    const double moved_m = std::hypot(pose.x_m - pose_->x_m, pose.y_m - pose_->y_m);
+    const double turned_rad = std::abs(wrap_angle(pose.yaw_rad - pose_->yaw_rad));
+    const bool jumped_m = settings_.pose_jump_m > 0.0 &&
+                          moved_m > settings_.limits.v_max_m_s * dt_s + settings_.pose_jump_m;
+    const bool jumped_rad = settings_.pose_jump_rad > 0.0 &&
+                            turned_rad > settings_.limits.w_max_rad_s * dt_s +
+                                           settings_.pose_jump_rad;
+    if (jumped_m || jumped_rad) {
+      stop("pose jumped by " + std::to_string(static_cast<int>(std::lround(1e3 * moved_m))) +
+           " mm, " + std::to_string(static_cast<int>(std::lround(turned_rad * 180.0 /
+                                                                    std::numbers::pi))) +
+           " deg");
+    }
   }
   pose_ = pose;
   pose_ns_ = stamp_ns;

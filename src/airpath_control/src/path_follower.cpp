@@ -50,6 +50,8 @@ FollowerSettings PathFollower::Config::settings() const {
   s.align_heading_rad = align_heading_rad;
   s.align_w_max_rad_s = align_w_max_rad_s;
   s.dead_reckoning_max_s = dead_reckoning_max_s;
+  s.pose_jump_m = pose_jump_m;
+  s.pose_jump_rad = pose_jump_rad;
   s.limits.v_max_m_s = v_max_m_s;
   s.limits.w_max_rad_s = w_max_rad_s;
   s.limits.wheel_max_m_s = wheel_max_m_s;
@@ -164,6 +166,13 @@ void PathFollower::on_tick() {
   // keep-last 1 per robot, read (not taken) so the newest pose stays for the next tick.
   pose_reader_->read([this](const msg::Pose2D& p, const dds_sample_info_t&) {
     if (p.robot_id == config_.robot_id) {
+      if (last_pose_stamp_ns_ > 0 && p.header.stamp_ns - last_pose_stamp_ns_ >
+                                       static_cast<int64_t>(config_.pose_timeout_s * 1e9)) {
+        // After a lost link, a restarted robot process or a long mocap and odometry outage.
+        ctx_->log().info("robot/pose back after a {:.2f} s gap",
+                         static_cast<double>(p.header.stamp_ns - last_pose_stamp_ns_) * 1e-9);
+      }
+      last_pose_stamp_ns_ = std::max(last_pose_stamp_ns_, p.header.stamp_ns);
       core_->on_pose({p.x_m, p.y_m, p.yaw_rad}, p.header.stamp_ns,
                      p.source == airpath_msg_POSE_SOURCE_ODOMETRY);
     }

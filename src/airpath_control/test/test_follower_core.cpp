@@ -281,3 +281,45 @@ TEST(FollowerCore, odometry_alone_for_too_long_brakes_to_a_stop_and_mocap_resume
   EXPECT_EQ(rig.core.state(), FollowerState::kFollowing);
   EXPECT_GT(rig.tick().v_m_s, 0.0);
 }
+
+TEST(FollowerCore, a_pose_that_jumps_further_than_the_robot_can_drive_stops_the_trajectory) {
+  // A restarted robot process starts its odometry (in simulation, the world) from zero: the
+  // pose is suddenly 0.8 m away after a 0.3 s gap, which no 0.7 m/s robot can drive.
+  FollowerCore core{FollowerSettings{}};
+  int64_t now = 0;
+  core.set_trajectory(straight(), 1);
+  for (int i = 0; i < 20; ++i) {
+    now += kTick;
+    core.on_pose({0.001 * i, 0.0, 0.0}, now);
+    (void)core.tick(now);
+  }
+  ASSERT_EQ(core.state(), FollowerState::kFollowing);
+  // Within reach (0.7 m/s x 0.3 s + 0.1 m = 0.31 m): not a jump.
+  now += 15 * kTick;
+  core.on_pose({0.25, 0.0, 0.0}, now);
+  EXPECT_EQ(core.state(), FollowerState::kFollowing);
+  now += 15 * kTick;
+  core.on_pose({-0.55, 0.0, 0.0}, now);
+  EXPECT_EQ(core.state(), FollowerState::kStopped);
+  EXPECT_EQ(core.reason(), "pose jumped by 800 mm, 0 deg");
+  EXPECT_EQ(core.tick(now), Twist{});
+  // The next trajectory starts from the new pose.
+  core.set_trajectory(straight(), 2);
+  now += kTick;
+  core.on_pose({-0.55, 0.0, 0.0}, now);
+  EXPECT_EQ(core.state(), FollowerState::kFollowing);
+}
+
+TEST(FollowerCore, a_heading_that_flips_stops_the_trajectory_and_zero_turns_it_off) {
+  for (const double margin_rad : {0.5, 0.0}) {
+    FollowerSettings s;
+    s.pose_jump_rad = margin_rad;
+    FollowerCore core(s);
+    core.set_trajectory(straight(), 1);
+    core.on_pose({0.0, 0.0, 0.0}, kTick);
+    // A rigid body flipped by 180 deg between two 120 Hz frames.
+    core.on_pose({0.0, 0.0, 3.1}, kTick + 8'000'000);
+    EXPECT_EQ(core.state(), margin_rad > 0.0 ? FollowerState::kStopped
+                                             : FollowerState::kFollowing) << margin_rad;
+  }
+}

@@ -79,6 +79,7 @@ struct KobukiDriver::Impl {
   uint64_t write_errors = 0;
   uint64_t dropped_bytes = 0;
   uint64_t command_timeouts_logged = 0;
+  int64_t commands_timed_out_ns = -1;  // when the last timeout was logged; -1: commands fresh
   uint64_t last_diag_packets = 0;
   int64_t last_diag_ns = 0;
 
@@ -171,6 +172,7 @@ struct KobukiDriver::Impl {
       if (core->command_timeouts() != command_timeouts_logged) {
         // Logged after the zero has been written: the line's time is when the robot got it.
         command_timeouts_logged = core->command_timeouts();
+        commands_timed_out_ns = now();
         ctx->log().warn("no fresh control/cmd_vel for {} s: commanded zero ({} times so far)",
                         config.cmd_timeout_s, command_timeouts_logged);
       }
@@ -374,6 +376,12 @@ struct KobukiDriver::Impl {
       return;
     }
     write(tx);
+    if (commands_timed_out_ns >= 0) {
+      // The laptop is back (restarted, or its link restored): say how long the robot waited.
+      ctx->log().info("control/cmd_vel back after {:.2f} s of zero",
+                      static_cast<double>(now() - commands_timed_out_ns) * 1e-9);
+      commands_timed_out_ns = -1;
+    }
   }
 };
 

@@ -50,6 +50,12 @@ struct FollowerSettings {
   /// returns, when it goes on (0: drive on odometry as long as it lasts). Odometry drifts
   /// a few mm per metre; a short dropout is bridged, a long one is not driven blind.
   double dead_reckoning_max_s = 1.0;
+  /// A pose further than the robot can have driven since the last one (v_max_m_s and
+  /// w_max_rad_s over the time between their stamps) by more than this: STOPPED ("pose
+  /// jumped"). A restarted robot process resets its odometry, a mislabelled rigid body flips;
+  /// driving on from either would be driving blind (0: off).
+  double pose_jump_m = 0.1;
+  double pose_jump_rad = 0.5;  ///< the same for the heading (0: off)
   MotionLimits limits;
   ControllerParams params;
   FollowParams follow;
@@ -68,7 +74,8 @@ struct FollowerSettings {
 /// input must be clear by then). No pose newer than pose_timeout_s: zero and IDLE ("stale
 /// pose"), FOLLOWING again (the reference clock paused) when poses return; stale for
 /// pose_lost_s more: STOPPED ("pose lost") in path mode. Before the first pose: IDLE ("no
-/// pose") however long. Follow mode only idles on a lost pose, and leaves a safety stop once
+/// pose") however long. A pose that jumped (pose_jump_m, pose_jump_rad): STOPPED ("pose
+/// jumped by N mm"). Follow mode only idles on a lost pose, and leaves a safety stop once
 /// the inputs are clear. A 50 Hz law first turns in place (on the predicted heading) when the
 /// robot points more than align_heading_rad away from the path. At the end of the path the
 /// command ramps down within the deceleration limits once the predicted resting point is

@@ -41,6 +41,8 @@ class PathFollower : public core::Component {
     double align_heading_rad = FollowerSettings{}.align_heading_rad;
     double align_w_max_rad_s = FollowerSettings{}.align_w_max_rad_s;
     double dead_reckoning_max_s = FollowerSettings{}.dead_reckoning_max_s;
+    double pose_jump_m = FollowerSettings{}.pose_jump_m;
+    double pose_jump_rad = FollowerSettings{}.pose_jump_rad;
     double v_max_m_s = MotionLimits{}.v_max_m_s;
     double w_max_rad_s = MotionLimits{}.w_max_rad_s;
     double wheel_max_m_s = MotionLimits{}.wheel_max_m_s;
@@ -88,6 +90,10 @@ class PathFollower : public core::Component {
       a("align_w_max_rad_s", align_w_max_rad_s, "rad/s", "yaw rate of that turn");
       a("dead_reckoning_max_s", dead_reckoning_max_s, "s",
         "poses from odometry alone this long: controlled stop until mocap returns (0: never)");
+      a("pose_jump_m", pose_jump_m, "m",
+        "a pose this much further than the robot can have driven: STOPPED (0: off)");
+      a("pose_jump_rad", pose_jump_rad, "rad",
+        "a heading this much further than the robot can have turned: STOPPED (0: off)");
       a("v_max_m_s", v_max_m_s, "m/s", "speed limit (v and w scaled together)");
       a("w_max_rad_s", w_max_rad_s, "rad/s", "yaw rate limit (v and w scaled together)");
       a("wheel_max_m_s", wheel_max_m_s, "m/s", "wheel speed limit |v| + |w| 0.115 m");
@@ -144,6 +150,7 @@ class PathFollower : public core::Component {
   std::optional<FollowerCore> core_;
   uint64_t reported_changes_ = 0;
   uint64_t deadline_misses_ = 0;
+  int64_t last_pose_stamp_ns_ = 0;  ///< newest robot/pose stamp seen (0: none yet)
   std::unique_ptr<core::Reader<msg::Trajectory>> trajectory_reader_;
   std::unique_ptr<core::Reader<msg::Pose2D>> pose_reader_;
   std::unique_ptr<core::Reader<msg::RobotState>> state_reader_;
