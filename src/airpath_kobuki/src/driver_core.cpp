@@ -78,7 +78,11 @@ std::vector<uint8_t> DriverCore::connect(int64_t now_ns) {
   requests_ = 1;
   ++connects_;
   update_fault();
-  return encode_command(RequestExtra{});
+  // Zero first: the firmware keeps the last command it got, with no documented timeout
+  // (kobuki.md "Command watchdogs"), e.g. from a driver that was killed or unplugged mid-path.
+  std::vector<uint8_t> tx = stop_packet();
+  append(tx, encode_command(RequestExtra{}));
+  return tx;
 }
 
 void DriverCore::disconnect(const std::string& reason) {

@@ -57,7 +57,9 @@ struct Rig {
   }
   /// Connected and past the version check at t = 0.
   void start() {
-    EXPECT_EQ(hex(core.connect(0)), "AA 55 04 09 02 0B 00 04");
+    // A zero command first (the robot may still hold a killed driver's last one), then the
+    // version and unique id request.
+    EXPECT_EQ(hex(core.connect(0)), "AA 55 06 01 04 00 00 00 00 03 AA 55 04 09 02 0B 00 04");
     packet(0, Version{1, 2, 0, false});
   }
 };

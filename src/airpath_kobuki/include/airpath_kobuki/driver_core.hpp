@@ -111,7 +111,7 @@ class DriverCore {
   explicit DriverCore(const Config& config);
 
   /// The device was opened at 'now_ns': resets framing, limiter and odometry continuity and
-  /// returns the bytes to write (the version and unique id request).
+  /// returns the bytes to write (a zero command, then the version and unique id request).
   std::vector<uint8_t> connect(int64_t now_ns);
 
   /// The device is gone ('reason' says why).
