@@ -8,13 +8,14 @@ set(CMAKE_INSTALL_RPATH "$ORIGIN/../lib")
 set(CMAKE_INSTALL_RPATH_USE_LINK_PATH ON)
 find_package(airpath_core REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(tinyxml2 REQUIRED)
 set(strict_warnings -Wall -Wextra -Wpedantic -Werror)
 
 # The deploy loader, a library so other tools and tests can read deploy files too.
-add_library(airpath_cli SHARED src/deploy.cpp)
+add_library(airpath_cli SHARED src/deploy.cpp src/cyclone_peers.cpp)
 target_include_directories(airpath_cli PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
-target_link_libraries(airpath_cli PUBLIC airpath_core::airpath_core)
+target_link_libraries(airpath_cli PUBLIC airpath_core::airpath_core PRIVATE tinyxml2::tinyxml2)
 target_compile_options(airpath_cli PRIVATE ${strict_warnings})
 
 add_executable(airpath src/main.cpp src/run.cpp src/components.cpp src/topic.cpp)

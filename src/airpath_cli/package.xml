@@ -9,6 +9,7 @@
   <depend>airpath_core</depend>
   <depend>airpath_msgs</depend>
   <depend>libyaml-cpp-dev</depend>
+  <depend>libtinyxml2-dev</depend>
   <build_depend>libcli11-dev</build_depend>
   <test_depend>libgtest-dev</test_depend>
   <test_depend>airpath_examples</test_depend>

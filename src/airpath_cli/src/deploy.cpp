@@ -457,6 +457,7 @@ void check_cyclone_config(const Deploy& deploy) {
                       std::string("deleting the domain that checked cyclone_config failed: ") +
                         dds_strretcode(rc));
   }
+  check_cyclone_peers(deploy.cyclone_config, static_cast<uint32_t>(id));
 }
 
 void check_components(const Deploy& deploy, const DeployProcess& process,

@@ -10,6 +10,7 @@
 #include "airpath_cli/deploy.hpp"
 
 namespace fs = std::filesystem;
+using airpath::cli::check_cyclone_peers;
 using airpath::cli::Deploy;
 using airpath::cli::DeployError;
 using airpath::cli::ParamOverride;
@@ -236,4 +237,36 @@ TEST(Deploy, check_components_reports_unknown_types_and_bad_params_at_the_instan
     EXPECT_EQ(e.line(), 7) << e.what();
     EXPECT_NE(e.message().find("unknown parameter 'period'"), std::string::npos);
   }
+}
+
+TEST(CyclonePeers, a_peer_without_an_address_is_refused_at_its_line_unless_for_another_domain) {
+  const auto dir = std::filesystem::temp_directory_path() / ("airpath_peers_" +
+                                                             std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string xml = (dir / "peers.xml").string();
+  std::ofstream(xml) << "<CycloneDDS>\n"
+                        "  <Domain Id=\"5\">\n"
+                        "    <Discovery><Peers>\n"
+                        "      <Peer address=\"127.0.0.1:7410\"/>\n"
+                        "      <Peer/>\n"
+                        "    </Peers></Discovery>\n"
+                        "  </Domain>\n"
+                        "</CycloneDDS>\n";
+  EXPECT_NO_THROW(check_cyclone_peers(xml, 6));
+  try {
+    check_cyclone_peers(xml, 5);
+    ADD_FAILURE() << "no error";
+  } catch (const DeployError& e) {
+    EXPECT_EQ(e.file(), xml);
+    EXPECT_EQ(e.line(), 5);
+    EXPECT_NE(e.message().find("<Peer> without an Address"), std::string::npos) << e.what();
+  }
+  std::ofstream(xml) << "<CycloneDDS>\n  <Domain>\n</CycloneDDS>\n";
+  try {
+    check_cyclone_peers(xml, 0);
+    ADD_FAILURE() << "no error";
+  } catch (const DeployError& e) {
+    EXPECT_NE(e.message().find("not well-formed XML"), std::string::npos) << e.what();
+  }
+  std::filesystem::remove_all(dir);
 }

@@ -88,8 +88,15 @@ void check_components(const Deploy& deploy, const DeployProcess& process,
 
 /// Has Cyclone DDS parse the deploy's cyclone_config (creating and deleting a domain, before any
 /// participant exists). Throws DeployError at the `cyclone_config` line with Cyclone's own
-/// message when it refuses the file: nothing has been started then.
+/// message when it refuses the file, and at the peer's line of the XML when a unicast peer is
+/// unreachable (check_cyclone_peers): nothing has been started then.
 void check_cyclone_config(const Deploy& deploy);
+
+/// Checks that every unicast <Peer Address> of the Cyclone DDS configuration 'xml_file' that
+/// applies to 'domain_id' resolves and has a route from this machine (nothing is sent). Throws
+/// DeployError at the peer's line otherwise. A routable peer that is switched off cannot be told
+/// apart from one that starts later, and passes.
+void check_cyclone_peers(const std::string& xml_file, uint32_t domain_id);
 
 /// Whether a process placed on 'host' runs on the machine called 'hostname': 'host' empty,
 /// "localhost", equal to 'hostname' or to its first label ("robot" for "robot.lab").

@@ -153,6 +153,10 @@ class Subprocess {
     return result;
   }
 
+  /// Whether the child is still running (a child that exited counts as not running, reaped by
+  /// wait() or not).
+  bool running() const { return pid_ > 0 && !wait_exit(0.0); }
+
  private:
   /// Blocks until the child has exited (true) or 'timeout_s' passed (false).
   bool wait_exit(double timeout_s) const {

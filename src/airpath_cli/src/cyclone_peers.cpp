@@ -1,0 +1,152 @@
+// Copyright 2026 airpath developers. Apache-2.0.
+// The unicast peers of a Cyclone DDS configuration, checked before anything starts: Cyclone
+// 0.10.2 accepts a peer it cannot resolve or reach and then discovers nothing, silently.
+#include <arpa/inet.h>
+#include <netdb.h>
+#include <sys/socket.h>
+#include <unistd.h>
+#include <tinyxml2.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "airpath_cli/deploy.hpp"
+
+namespace airpath::cli {
+namespace {
+
+bool iequals(std::string_view a, std::string_view b) {
+  return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), [](char x, char y) {
+           return std::tolower(static_cast<unsigned char>(x)) ==
+                  std::tolower(static_cast<unsigned char>(y));
+         });
+}
+
+/// Cyclone matches element and attribute names without regard to case.
+const char* attribute(const tinyxml2::XMLElement& e, std::string_view name) {
+  for (const tinyxml2::XMLAttribute* a = e.FirstAttribute(); a != nullptr; a = a->Next()) {
+    if (iequals(a->Name(), name)) {
+      return a->Value();
+    }
+  }
+  return nullptr;
+}
+
+std::vector<const tinyxml2::XMLElement*> children(const tinyxml2::XMLNode& parent,
+                                                  std::string_view name) {
+  std::vector<const tinyxml2::XMLElement*> out;
+  for (const tinyxml2::XMLElement* e = parent.FirstChildElement(); e != nullptr;
+       e = e->NextSiblingElement()) {
+    if (iequals(e->Name(), name)) {
+      out.push_back(e);
+    }
+  }
+  return out;
+}
+
+/// Whether a <Domain Id="..."> applies to 'domain_id' ("any", absent, or the number).
+bool applies(const tinyxml2::XMLElement& domain, uint32_t domain_id) {
+  const char* id = attribute(domain, "Id");
+  return id == nullptr || iequals(id, "any") || std::to_string(domain_id) == id;
+}
+
+struct PeerAddress {
+  std::string host;
+  std::string port = "7400";  // any port will do for a route lookup
+};
+
+/// "host", "host:port", "[v6]", "[v6]:port", optionally after a "udp/" style transport prefix
+/// (Cyclone's Peer/@Address, ros2_dds.md §3.7).
+PeerAddress split_address(std::string text) {
+  if (const auto slash = text.find('/'); slash != std::string::npos) {
+    text = text.substr(slash + 1);
+  }
+  PeerAddress p;
+  if (!text.empty() && text.front() == '[') {
+    const auto close = text.find(']');
+    p.host = text.substr(1, close == std::string::npos ? std::string::npos : close - 1);
+    if (close != std::string::npos && close + 1 < text.size() && text[close + 1] == ':') {
+      p.port = text.substr(close + 2);
+    }
+    return p;
+  }
+  const auto colon = text.find(':');
+  if (colon != std::string::npos && text.find(':', colon + 1) == std::string::npos) {
+    p.host = text.substr(0, colon);
+    p.port = text.substr(colon + 1);
+  } else {
+    p.host = text;  // no port, or a bare IPv6 address
+  }
+  return p;
+}
+
+/// Empty when this machine has a route to 'host', else why not.
+std::string unreachable(const PeerAddress& peer) {
+  addrinfo hints{};
+  hints.ai_family = AF_UNSPEC;
+  hints.ai_socktype = SOCK_DGRAM;
+  addrinfo* found = nullptr;
+  if (const int rc = getaddrinfo(peer.host.c_str(), peer.port.c_str(), &hints, &found); rc != 0) {
+    return std::string("it does not resolve (") + gai_strerror(rc) + ")";
+  }
+  std::string why;
+  for (const addrinfo* a = found; a != nullptr; a = a->ai_next) {
+    // connect() on a UDP socket sends nothing: it only looks up the route.
+    const int fd = socket(a->ai_family, a->ai_socktype | SOCK_CLOEXEC, a->ai_protocol);
+    if (fd < 0) {
+      why = std::string("socket: ") + std::strerror(errno);
+      continue;
+    }
+    const int rc = connect(fd, a->ai_addr, a->ai_addrlen);
+    const int error = errno;
+    close(fd);
+    if (rc == 0) {
+      why.clear();
+      break;
+    }
+    why = std::string("no route to it from this machine (") + std::strerror(error) + ")";
+  }
+  freeaddrinfo(found);
+  return why;
+}
+
+}  // namespace
+
+void check_cyclone_peers(const std::string& xml_file, uint32_t domain_id) {
+  tinyxml2::XMLDocument doc;
+  if (doc.LoadFile(xml_file.c_str()) != tinyxml2::XML_SUCCESS) {
+    throw DeployError(xml_file, doc.ErrorLineNum(),
+                      std::string("not well-formed XML: ") + doc.ErrorStr());
+  }
+  const tinyxml2::XMLElement* root = doc.RootElement();
+  if (root == nullptr) {
+    return;
+  }
+  for (const auto* domain : children(*root, "Domain")) {
+    if (!applies(*domain, domain_id)) {
+      continue;
+    }
+    for (const auto* discovery : children(*domain, "Discovery")) {
+      for (const auto* peers : children(*discovery, "Peers")) {
+        for (const auto* peer : children(*peers, "Peer")) {
+          const char* address = attribute(*peer, "Address");
+          if (address == nullptr || *address == '\0') {
+            throw DeployError(xml_file, peer->GetLineNum(),
+                              "<Peer> without an Address (give Address=\"host[:port]\")");
+          }
+          if (const std::string why = unreachable(split_address(address)); !why.empty()) {
+            throw DeployError(xml_file, peer->GetLineNum(),
+                              "peer '" + std::string(address) + "' is unreachable: " + why +
+                                "; fix the address (a machine of this deploy) or the network");
+          }
+        }
+      }
+    }
+  }
+}
+
+}  // namespace airpath::cli
