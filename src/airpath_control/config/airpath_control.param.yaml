@@ -15,7 +15,7 @@ goal_timeout_s: 10.0
 align_heading_rad: 0.05       # 50 Hz laws turn in place first when the heading is further off (0: never)
 align_w_max_rad_s: 1.5
 dead_reckoning_max_s: 1.0     # odometry-only poses this long: controlled stop until mocap returns (0: never)
-pose_jump_m: 0.1              # a pose this much further than the robot can have driven: STOPPED (0: off)
+pose_jump_m: 0.1              # a pose this far from where the commands should have taken the robot: STOPPED (0: off)
 pose_jump_rad: 0.5            # the same for the heading (0: off)
 v_max_m_s: 0.7                # Kobuki limits: ../shared/reference/kobuki.md section 4
 w_max_rad_s: 3.141592653589793

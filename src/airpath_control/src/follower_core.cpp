@@ -59,6 +59,12 @@ void FollowerSettings::validate() const {
   follow.validate();
 }
 
+namespace {
+// Pose gaps up to this long are checked against the predicted motion: well within the 1 s of
+// commands the predictor keeps (FollowerCore's constructor).
+constexpr double kPredictedGap_s = 0.5;
+}  // namespace
+
 FollowerCore::FollowerCore(FollowerSettings settings)
 : settings_((settings.validate(), std::move(settings))),
   limiter_(settings_.limits),
@@ -137,20 +143,28 @@ void FollowerCore::on_pose(const Pose2& pose, int64_t stamp_ns, bool dead_reckon
   }
   const bool has_work = settings_.follow_mode || ref_.has_value();
   if (pose_ && has_work && state_ != FollowerState::kStopped &&
-      state_ != FollowerState::kFinished) {
-    const double dt_s = static_cast<double>(stamp_ns - pose_ns_) * 1e-9;
-    const double moved_m = std::hypot(pose.x_m - pose_->x_m, pose.y_m - pose_->y_m);
-    const double turned_rad = std::abs(wrap_angle(pose.yaw_rad - pose_->yaw_rad));
-    const bool jumped_m = settings_.pose_jump_m > 0.0 &&
-                          moved_m > settings_.limits.v_max_m_s * dt_s + settings_.pose_jump_m;
-    const bool jumped_rad = settings_.pose_jump_rad > 0.0 &&
-                            turned_rad > settings_.limits.w_max_rad_s * dt_s +
-                                           settings_.pose_jump_rad;
-    if (jumped_m || jumped_rad) {
-      stop("pose jumped by " + std::to_string(static_cast<int>(std::lround(1e3 * moved_m))) +
-           " mm, " + std::to_string(static_cast<int>(std::lround(turned_rad * 180.0 /
-                                                                    std::numbers::pi))) +
-           " deg");
+      state_ != FollowerState::kFinished && stamp_ns > pose_ns_) {
+    // Where the commands sent since the last pose should have taken the robot. After a gap
+    // longer than the predictor's command history covers, only what the speed limits allow
+    // is known: anywhere within v_max_m_s and w_max_rad_s of the last pose.
+    const double gap_s = static_cast<double>(stamp_ns - pose_ns_) * 1e-9;
+    Pose2 expected = *pose_;
+    double reach_m = 0.0;
+    double reach_rad = 0.0;
+    if (gap_s <= kPredictedGap_s) {
+      expected = predictor_.predict(*pose_, pose_ns_, stamp_ns);
+    } else {
+      reach_m = settings_.limits.v_max_m_s * gap_s;
+      reach_rad = settings_.limits.w_max_rad_s * gap_s;
+    }
+    const double off_m =
+      std::max(0.0, std::hypot(pose.x_m - expected.x_m, pose.y_m - expected.y_m) - reach_m);
+    const double off_rad =
+      std::max(0.0, std::abs(wrap_angle(pose.yaw_rad - expected.yaw_rad)) - reach_rad);
+    if ((settings_.pose_jump_m > 0.0 && off_m > settings_.pose_jump_m) ||
+        (settings_.pose_jump_rad > 0.0 && off_rad > settings_.pose_jump_rad)) {
+      stop("pose jumped by " + std::to_string(std::lround(1e3 * off_m)) + " mm, " +
+           std::to_string(std::lround(off_rad * 180.0 / std::numbers::pi)) + " deg");
     }
   }
   pose_ = pose;

@@ -74,6 +74,7 @@ TEST(FollowerCore, follows_a_new_trajectory_within_the_limits) {
 TEST(FollowerCore, stale_pose_zeroes_the_command_within_the_timeout_and_resumes) {
   FollowerSettings s;
   s.pose_timeout_s = 0.2;
+  s.pose_jump_m = 0.0;  // the rig's robot never moves, whatever is commanded
   Rig rig(s);
   rig.core.set_trajectory(straight(), 1);
   for (int i = 0; i < 25; ++i) {
@@ -282,9 +283,9 @@ TEST(FollowerCore, odometry_alone_for_too_long_brakes_to_a_stop_and_mocap_resume
   EXPECT_GT(rig.tick().v_m_s, 0.0);
 }
 
-TEST(FollowerCore, a_pose_that_jumps_further_than_the_robot_can_drive_stops_the_trajectory) {
-  // A restarted robot process starts its odometry (in simulation, the world) from zero: the
-  // pose is suddenly 0.8 m away after a 0.3 s gap, which no 0.7 m/s robot can drive.
+TEST(FollowerCore, a_pose_far_from_where_the_commands_took_the_robot_stops_the_trajectory) {
+  // A restarted robot process starts its odometry (in simulation, the world) from zero: after
+  // a 0.3 s gap the pose is suddenly 0.8 m behind, which the commands sent cannot explain.
   FollowerCore core{FollowerSettings{}};
   int64_t now = 0;
   core.set_trajectory(straight(), 1);
@@ -294,19 +295,24 @@ TEST(FollowerCore, a_pose_that_jumps_further_than_the_robot_can_drive_stops_the_
     (void)core.tick(now);
   }
   ASSERT_EQ(core.state(), FollowerState::kFollowing);
-  // Within reach (0.7 m/s x 0.3 s + 0.1 m = 0.31 m): not a jump.
+  // 2 cm further than the last pose after 0.3 s at under 0.3 m/s: explained, not a jump.
   now += 15 * kTick;
-  core.on_pose({0.25, 0.0, 0.0}, now);
+  core.on_pose({0.039, 0.0, 0.0}, now);
   EXPECT_EQ(core.state(), FollowerState::kFollowing);
   now += 15 * kTick;
-  core.on_pose({-0.55, 0.0, 0.0}, now);
+  core.on_pose({-0.8, 0.0, 0.0}, now);
   EXPECT_EQ(core.state(), FollowerState::kStopped);
-  EXPECT_EQ(core.reason(), "pose jumped by 800 mm, 0 deg");
+  const std::string reason = core.reason();
+  ASSERT_EQ(reason.rfind("pose jumped by ", 0), 0u) << reason;
+  const long off_mm = std::stol(reason.substr(15));
+  EXPECT_GT(off_mm, 800) << reason;
+  EXPECT_LT(off_mm, 950) << reason;
+  EXPECT_NE(reason.find(" mm, 0 deg"), std::string::npos) << reason;
   EXPECT_EQ(core.tick(now), Twist{});
   // The next trajectory starts from the new pose.
   core.set_trajectory(straight(), 2);
   now += kTick;
-  core.on_pose({-0.55, 0.0, 0.0}, now);
+  core.on_pose({-0.8, 0.0, 0.0}, now);
   EXPECT_EQ(core.state(), FollowerState::kFollowing);
 }
 

@@ -50,12 +50,12 @@ struct FollowerSettings {
   /// returns, when it goes on (0: drive on odometry as long as it lasts). Odometry drifts
   /// a few mm per metre; a short dropout is bridged, a long one is not driven blind.
   double dead_reckoning_max_s = 1.0;
-  /// A pose further than the robot can have driven since the last one (v_max_m_s and
-  /// w_max_rad_s over the time between their stamps) by more than this: STOPPED ("pose
-  /// jumped"). A restarted robot process resets its odometry, a mislabelled rigid body flips;
+  /// A pose this far from where the commands sent since the last pose should have taken the
+  /// robot (the latency predictor's model): STOPPED ("pose jumped"). A restarted robot process
+  /// starts its odometry (in simulation, the world) from zero, a mislabelled rigid body flips;
   /// driving on from either would be driving blind (0: off).
   double pose_jump_m = 0.1;
-  double pose_jump_rad = 0.5;  ///< the same for the heading (0: off)
+  double pose_jump_rad = 0.5;  ///< the same for the heading, rad (0: off)
   MotionLimits limits;
   ControllerParams params;
   FollowParams follow;

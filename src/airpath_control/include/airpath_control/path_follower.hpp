@@ -91,9 +91,9 @@ class PathFollower : public core::Component {
       a("dead_reckoning_max_s", dead_reckoning_max_s, "s",
         "poses from odometry alone this long: controlled stop until mocap returns (0: never)");
       a("pose_jump_m", pose_jump_m, "m",
-        "a pose this much further than the robot can have driven: STOPPED (0: off)");
+        "a pose this far from where the commands should have taken the robot: STOPPED (0: off)");
       a("pose_jump_rad", pose_jump_rad, "rad",
-        "a heading this much further than the robot can have turned: STOPPED (0: off)");
+        "the same for the heading: STOPPED (0: off)");
       a("v_max_m_s", v_max_m_s, "m/s", "speed limit (v and w scaled together)");
       a("w_max_rad_s", w_max_rad_s, "rad/s", "yaw rate limit (v and w scaled together)");
       a("wheel_max_m_s", wheel_max_m_s, "m/s", "wheel speed limit |v| + |w| 0.115 m");
