@@ -11,5 +11,10 @@
         <NetworkInterface autodetermine="true"/>
       </Interfaces>
     </General>
+    <Discovery>
+      <!-- Announce this participant every second instead of every 8 s (10 s lease - 2 s): after a
+           link is restored, peers that forgot each other meet again within about a second. -->
+      <SPDPInterval>1s</SPDPInterval>
+    </Discovery>
   </Domain>
 </CycloneDDS>

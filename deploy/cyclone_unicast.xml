@@ -17,6 +17,9 @@
       <AllowMulticast>false</AllowMulticast>
     </General>
     <Discovery>
+      <!-- Announce this participant every second instead of every 8 s (10 s lease - 2 s): after a
+           link is restored, peers that forgot each other meet again within about a second. -->
+      <SPDPInterval>1s</SPDPInterval>
       <ParticipantIndex>auto</ParticipantIndex>
       <MaxAutoParticipantIndex>20</MaxAutoParticipantIndex>
       <Peers>

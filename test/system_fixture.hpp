@@ -3,11 +3,17 @@
 #define AIRPATH_SYSTEM_TESTS__SYSTEM_FIXTURE_HPP_
 
 #include <gtest/gtest.h>
+#include <time.h>
 #include <unistd.h>
 
+#include <chrono>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <optional>
+#include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "airpath_cli/subprocess.hpp"
@@ -71,6 +77,67 @@ inline size_t count_of(const std::string& text, const std::string& needle) {
 inline bool stopped_cleanly(const std::string& err, const std::string& name) {
   return err.find("process '" + name + "' exited with code 0") != std::string::npos ||
          err.find("process '" + name + "' stopped by signal") != std::string::npos;
+}
+
+/// Milliseconds since local midnight of a log line's "[HH:MM:SS.mmm]" prefix.
+inline std::optional<int64_t> log_time_ms(const std::string& line) {
+  int h = 0, m = 0, s = 0, ms = 0;
+  if (std::sscanf(line.c_str(), "[%d:%d:%d.%d]", &h, &m, &s, &ms) != 4) {
+    return std::nullopt;
+  }
+  return ((h * 60 + m) * 60 + s) * 1000LL + ms;
+}
+
+/// Milliseconds since local midnight now (the clock spdlog's log lines use).
+inline int64_t now_ms() {
+  const auto now = std::chrono::system_clock::now();
+  const time_t t = std::chrono::system_clock::to_time_t(now);
+  tm local{};
+  localtime_r(&t, &local);
+  const auto ms =
+    std::chrono::duration_cast<std::chrono::milliseconds>(now.time_since_epoch()).count() % 1000;
+  return ((local.tm_hour * 60 + local.tm_min) * 60 + local.tm_sec) * 1000LL + ms;
+}
+
+/// The first line of 'log' containing 'needle' at or after byte 'from', or empty.
+inline std::string line_with(const std::string& log, const std::string& needle, size_t from = 0) {
+  const auto at = log.find(needle, from);
+  if (at == std::string::npos) {
+    return {};
+  }
+  const auto begin = log.rfind('\n', at);
+  const auto start = begin == std::string::npos ? 0 : begin + 1;
+  return log.substr(start, log.find('\n', at) - start);
+}
+
+/// Log time of the first line of 'log' containing 'needle' at or after byte 'from'.
+inline std::optional<int64_t> time_of(const std::string& log, const std::string& needle,
+                                      size_t from = 0) {
+  const std::string line = line_with(log, needle, from);
+  return line.empty() ? std::nullopt : log_time_ms(line);
+}
+
+/// Waits at most 'timeout_s' until the stderr of 'p' contains 'needle' (at or after byte
+/// 'from'). For timing a fault's injection in a test, not for waiting on data in the product.
+inline bool wait_for_log(const cli::Subprocess& p, const std::string& needle, double timeout_s,
+                         size_t from = 0) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  while (p.err().find(needle, from) == std::string::npos) {
+    if (std::chrono::steady_clock::now() >= deadline) {
+      return false;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  return true;
+}
+
+/// An 'ip' command that must succeed (network namespaces and links in the tests).
+inline ::testing::AssertionResult ip(const std::string& args) {
+  const cli::CommandResult r = cli::run_command({"sh", "-c", "ip " + args}, {}, 10.0);
+  if (r.exit_code != 0) {
+    return ::testing::AssertionFailure() << "'ip " << args << "' failed: " << r.err;
+  }
+  return ::testing::AssertionSuccess();
 }
 
 }  // namespace airpath::system_tests

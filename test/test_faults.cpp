@@ -16,44 +16,26 @@
 #include <thread>
 #include <vector>
 
+#include <yaml-cpp/yaml.h>
+
 #include "system_fixture.hpp"
 
 using airpath::cli::CommandResult;
 using airpath::cli::Subprocess;
 using airpath::system_tests::count_of;
+using airpath::system_tests::line_with;
+using airpath::system_tests::log_time_ms;
+using airpath::system_tests::now_ms;
 using airpath::system_tests::SystemTest;
+using airpath::system_tests::time_of;
+using airpath::system_tests::wait_for_log;
 
 namespace {
 
-/// Milliseconds since local midnight of a log line's "[HH:MM:SS.mmm]" prefix.
-std::optional<int64_t> log_time_ms(const std::string& line) {
-  int h = 0, m = 0, s = 0, ms = 0;
-  if (std::sscanf(line.c_str(), "[%d:%d:%d.%d]", &h, &m, &s, &ms) != 4) {
-    return std::nullopt;
-  }
-  return ((h * 60 + m) * 60 + s) * 1000LL + ms;
-}
-
-/// Milliseconds since local midnight now (the clock spdlog's log lines use).
-int64_t now_ms() {
-  const auto now = std::chrono::system_clock::now();
-  const time_t t = std::chrono::system_clock::to_time_t(now);
-  tm local{};
-  localtime_r(&t, &local);
-  const auto ms =
-    std::chrono::duration_cast<std::chrono::milliseconds>(now.time_since_epoch()).count() % 1000;
-  return ((local.tm_hour * 60 + local.tm_min) * 60 + local.tm_sec) * 1000LL + ms;
-}
-
-/// The first line of 'log' containing 'needle', or empty.
-std::string line_with(const std::string& log, const std::string& needle) {
-  std::istringstream in(log);
-  for (std::string line; std::getline(in, line);) {
-    if (line.find(needle) != std::string::npos) {
-      return line;
-    }
-  }
-  return {};
+/// The report.json of a run folder.
+nlohmann::json report_in(const std::filesystem::path& run_dir) {
+  std::ifstream in(run_dir / "report.json");
+  return nlohmann::json::parse(in);
 }
 
 }  // namespace
@@ -69,12 +51,7 @@ TEST_F(SystemTest, laptop_killed_mid_path_the_robot_gets_zero_within_the_command
   // The scenario's clock: the gesture is drawn 1-5 s after start, the robot drives from ~5.5 s
   // for ~14 s. Kill the laptop once the robot is under way (not waiting for data: this is when
   // the fault is injected).
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-  while (laptop.err().find("trajectory 1: FOLLOWING") == std::string::npos &&
-         std::chrono::steady_clock::now() < deadline) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  }
-  ASSERT_NE(laptop.err().find("trajectory 1: FOLLOWING"), std::string::npos) << laptop.err();
+  ASSERT_TRUE(wait_for_log(laptop, "trajectory 1: FOLLOWING", 60.0)) << laptop.err();
   std::this_thread::sleep_for(std::chrono::seconds(3));
   const int64_t killed_ms = now_ms();
   laptop.signal(SIGKILL);
@@ -161,11 +138,7 @@ TEST_F(SystemTest, serial_unplugged_mid_path_the_driver_reconnects_within_2_s) {
   // back on it.
   const auto second = [&](const std::string& needle) {
     const auto first = r.err.find(needle);
-    const auto again = first == std::string::npos ? first : r.err.find(needle, first + 1);
-    if (again == std::string::npos) {
-      return std::string();
-    }
-    return line_with(r.err.substr(r.err.rfind('\n', again) + 1), needle);
+    return first == std::string::npos ? std::string() : line_with(r.err, needle, first + 1);
   };
   const std::string replugged = second("simulated Kobuki on ");
   const std::string back = second("receiving feedback from the Kobuki");
@@ -177,4 +150,113 @@ TEST_F(SystemTest, serial_unplugged_mid_path_the_driver_reconnects_within_2_s) {
               static_cast<long long>(*log_time_ms(back) - *log_time_ms(unplugged)));
   EXPECT_LE(reconnect_ms, 2000);
   EXPECT_TRUE(std::filesystem::exists(run_dir / "report.json"));
+}
+
+TEST_F(SystemTest, robot_process_killed_and_restarted_the_rest_keeps_running_and_drives_again) {
+  // The robot's process (driver, simulated Kobuki, camera, pose fusion) dies mid-path and is
+  // started again; mocap and laptop run on untouched. The laptop's follower loses the pose,
+  // stops the trajectory (documented: a path is not resumed after "pose lost") and takes the
+  // next gesture, which the restarted camera draws again.
+  const std::string deploy = std::string(AIRPATH_DEPLOY_DIR) + "/sim_split.yaml";
+  const auto process = [&](const std::string& name) {
+    // The evaluator goes on after the interrupted run, for the run after the restart.
+    return airpath({"--domain", domain(), "run", deploy, "--process", name, "--duration", "150",
+                    "--set", "evaluator.exit_when_done=false", "--record",
+                    (dir_ / "runs").string()});
+  };
+  Subprocess mocap(airpath({"--domain", domain(), "run", deploy, "--process", "mocap",
+                            "--duration", "150"}));
+  std::optional<Subprocess> robot;
+  robot.emplace(airpath({"--domain", domain(), "run", deploy, "--process", "robot",
+                         "--duration", "150"}));
+  Subprocess laptop(process("laptop"));
+  ASSERT_TRUE(wait_for_log(laptop, "trajectory 1: FOLLOWING", 60.0)) << laptop.err();
+  std::this_thread::sleep_for(std::chrono::seconds(3));
+  robot->signal(SIGKILL);
+  (void)robot->wait(10.0);
+  const int64_t restarted_ms = now_ms();
+  robot.emplace(airpath({"--domain", domain(), "run", deploy, "--process", "robot",
+                         "--duration", "150"}));
+  const bool finished = wait_for_log(laptop, "trajectory 2: FINISHED", 90.0);
+  const bool reported = wait_for_log(laptop, "trajectory 2 (", 10.0);
+  // Neither of the others stopped meanwhile.
+  EXPECT_TRUE(mocap.running()) << mocap.err();
+  EXPECT_TRUE(laptop.running()) << laptop.err();
+  laptop.signal(SIGINT);
+  robot->signal(SIGINT);
+  mocap.signal(SIGINT);
+  const CommandResult l = laptop.wait(30.0);
+  const CommandResult r = robot->wait(30.0);
+  const CommandResult m = mocap.wait(30.0);
+  ASSERT_TRUE(finished) << l.err << r.err;
+  ASSERT_TRUE(reported) << l.err;
+  EXPECT_EQ(l.exit_code, 0) << l.err;
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(m.exit_code, 0) << m.err;
+  // "pose lost" when the restart took longer than pose_lost_s, else "pose jumped" (the
+  // restarted simulation puts the robot back at the origin).
+  EXPECT_NE(l.err.find("trajectory 1: STOPPED (pose "), std::string::npos) << l.err;
+  const auto back = time_of(l.err, "robot/pose back after");
+  const auto driving = time_of(r.err, "receiving feedback from the Kobuki");
+  ASSERT_TRUE(back && driving) << l.err << r.err;
+  const nlohmann::json second = report_in(dir_ / "runs" / "run-2");
+  std::printf("robot process restarted: pose at the laptop after %lld ms, driver up after %lld "
+              "ms; next run rms %.3f mm\n",
+              static_cast<long long>(*back - restarted_ms),
+              static_cast<long long>(*driving - restarted_ms), second.at("rms_mm").get<double>());
+  EXPECT_LE(*back - restarted_ms, 5000);
+  EXPECT_TRUE(second.at("finished").get<bool>()) << second.dump(2);
+  EXPECT_LT(second.at("rms_mm").get<double>(), 1.0) << second.dump(2);
+}
+
+TEST_F(SystemTest, motive_restarted_with_another_natnet_version_the_client_reconnects) {
+  // sim_split.yaml with the simulated Motive in a process of its own (as the Motive PC is): it
+  // is killed mid-path and started again streaming NatNet 3.0 instead of 4.1, while the
+  // NatNet client in the mocap process runs on.
+  YAML::Node d = YAML::LoadFile(std::string(AIRPATH_DEPLOY_DIR) + "/sim_split.yaml");
+  YAML::Node components = d["processes"]["mocap"]["components"];
+  d["processes"]["motive"]["components"]["sim_motive"] = YAML::Clone(components["sim_motive"]);
+  components.remove("sim_motive");
+  d["cyclone_config"] = std::string(AIRPATH_DEPLOY_DIR) + "/cyclone_lo.xml";
+  YAML::Emitter yaml;
+  yaml << d;
+  const std::string deploy = write("motive_apart.yaml", yaml.c_str());
+  const auto process = [&](const std::string& name, std::vector<std::string> extra = {}) {
+    std::vector<std::string> args{"--domain", domain(), "run", deploy, "--process", name,
+                                  "--duration", "150"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    return airpath(args);
+  };
+  std::optional<Subprocess> motive;
+  motive.emplace(process("motive"));
+  Subprocess mocap(process("mocap"));
+  Subprocess robot(process("robot"));
+  const auto record = dir_ / "run";
+  Subprocess laptop(process("laptop", {"--record", record.string()}));
+  ASSERT_TRUE(wait_for_log(laptop, "trajectory 1: FOLLOWING", 60.0)) << laptop.err();
+  std::this_thread::sleep_for(std::chrono::seconds(3));
+  motive->signal(SIGKILL);
+  (void)motive->wait(10.0);
+  const int64_t killed_ms = now_ms();
+  motive.emplace(process("motive", {"--set", "sim_motive.natnet_version=\"3.0\""}));
+  const CommandResult l = laptop.wait(120.0);
+  motive->signal(SIGINT);
+  mocap.signal(SIGINT);
+  robot.signal(SIGINT);
+  const CommandResult mo = motive->wait(30.0);
+  const CommandResult m = mocap.wait(30.0);
+  const CommandResult r = robot.wait(30.0);
+  EXPECT_EQ(l.exit_code, 0) << l.err;
+  EXPECT_EQ(m.exit_code, 0) << m.err;
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(mo.exit_code, 0) << mo.err;
+  const auto again = time_of(m.err, "restarted: NatNet 3.0 (was 4.1), streaming again");
+  ASSERT_TRUE(again) << m.err;
+  const nlohmann::json report = report_in(record);
+  std::printf("Motive restarted as NatNet 3.0: streaming again %lld ms after the kill; rms "
+              "%.3f mm, max %.3f mm\n", static_cast<long long>(*again - killed_ms),
+              report.at("rms_mm").get<double>(), report.at("max_mm").get<double>());
+  EXPECT_LE(*again - killed_ms, 3000);
+  EXPECT_TRUE(report.at("finished").get<bool>()) << report.dump(2);
+  EXPECT_LT(report.at("max_mm").get<double>(), 10.0) << report.dump(2);
 }
