@@ -174,6 +174,7 @@ TEST_F(SystemTest, robot_process_killed_and_restarted_the_rest_keeps_running_and
   std::this_thread::sleep_for(std::chrono::seconds(3));
   robot->signal(SIGKILL);
   (void)robot->wait(10.0);
+  const size_t laptop_log_before = laptop.err().size();
   const int64_t restarted_ms = now_ms();
   robot.emplace(airpath({"--domain", domain(), "run", deploy, "--process", "robot",
                          "--duration", "150"}));
@@ -196,9 +197,11 @@ TEST_F(SystemTest, robot_process_killed_and_restarted_the_rest_keeps_running_and
   // "pose lost" when the restart took longer than pose_lost_s, else "pose jumped" (the
   // restarted simulation puts the robot back at the origin).
   EXPECT_NE(l.err.find("trajectory 1: STOPPED (pose "), std::string::npos) << l.err;
-  const auto back = time_of(l.err, "robot/pose back after");
+  // After the restart: the laptop's log from then on, the new robot process's whole log.
+  const auto back = time_of(l.err, "robot/pose back after", laptop_log_before);
   const auto driving = time_of(r.err, "receiving feedback from the Kobuki");
   ASSERT_TRUE(back && driving) << l.err << r.err;
+  EXPECT_GT(*back, restarted_ms);
   const nlohmann::json second = report_in(dir_ / "runs" / "run-2");
   std::printf("robot process restarted: pose at the laptop after %lld ms, driver up after %lld "
               "ms; next run rms %.3f mm\n",
@@ -237,6 +240,7 @@ TEST_F(SystemTest, motive_restarted_with_another_natnet_version_the_client_recon
   std::this_thread::sleep_for(std::chrono::seconds(3));
   motive->signal(SIGKILL);
   (void)motive->wait(10.0);
+  const size_t mocap_log_before = mocap.err().size();
   const int64_t killed_ms = now_ms();
   motive.emplace(process("motive", {"--set", "sim_motive.natnet_version=\"3.0\""}));
   const CommandResult l = laptop.wait(120.0);
@@ -250,8 +254,10 @@ TEST_F(SystemTest, motive_restarted_with_another_natnet_version_the_client_recon
   EXPECT_EQ(m.exit_code, 0) << m.err;
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(mo.exit_code, 0) << mo.err;
-  const auto again = time_of(m.err, "restarted: NatNet 3.0 (was 4.1), streaming again");
+  const auto again =
+    time_of(m.err, "restarted: NatNet 3.0 (was 4.1), streaming again", mocap_log_before);
   ASSERT_TRUE(again) << m.err;
+  EXPECT_GT(*again, killed_ms);
   const nlohmann::json report = report_in(record);
   std::printf("Motive restarted as NatNet 3.0: streaming again %lld ms after the kill; rms "
               "%.3f mm, max %.3f mm\n", static_cast<long long>(*again - killed_ms),

@@ -155,7 +155,15 @@ class Subprocess {
 
   /// Whether the child is still running (a child that exited counts as not running, reaped by
   /// wait() or not).
-  bool running() const { return pid_ > 0 && !wait_exit(0.0); }
+  bool running() const {
+    if (pid_ <= 0) {
+      return false;
+    }
+    siginfo_t info{};
+    // WNOWAIT: the child stays waitable for wait(); si_pid stays 0 while it runs.
+    return waitid(P_PID, static_cast<id_t>(pid_), &info, WEXITED | WNOHANG | WNOWAIT) == 0 &&
+           info.si_pid == 0;
+  }
 
  private:
   /// Blocks until the child has exited (true) or 'timeout_s' passed (false).
