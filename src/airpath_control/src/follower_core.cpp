@@ -60,15 +60,20 @@ void FollowerSettings::validate() const {
 }
 
 namespace {
-// Pose gaps up to this long are checked against the predicted motion: well within the 1 s of
-// commands the predictor keeps (FollowerCore's constructor).
-constexpr double kPredictedGap_s = 0.5;
+// Commands the predictor keeps, s: the latency horizon, and a pose gap up to 'pose lost'
+// (pose_timeout_s + pose_lost_s, 1.2 s by default) for the pose-jump check.
+constexpr double kHistory_s = 2.0;
+// Pose gaps up to this long are checked against the predicted motion (within the history).
+constexpr double kPredictedGap_s = 1.5;
+// Slack of that check per metre of predicted travel: a held, blocked or slipping robot covers
+// less than commanded without being anywhere unexplained.
+constexpr double kJumpSlackPerMetre = 0.5;
 }  // namespace
 
 FollowerCore::FollowerCore(FollowerSettings settings)
 : settings_((settings.validate(), std::move(settings))),
   limiter_(settings_.limits),
-  predictor_(settings_.actuator, 1.0) {}
+  predictor_(settings_.actuator, kHistory_s) {}
 
 std::string FollowerCore::controller_name() const {
   return settings_.follow_mode ? "follow" : settings_.controller;
@@ -141,7 +146,9 @@ void FollowerCore::on_pose(const Pose2& pose, int64_t stamp_ns, bool dead_reckon
   if (pose_ && stamp_ns < pose_ns_) {
     return;  // older than what we have
   }
-  const bool has_work = settings_.follow_mode || ref_.has_value();
+  // Path mode only: follow mode re-aims at the target from whatever pose comes, and leaves a
+  // stop by itself, so a latch there would last one tick.
+  const bool has_work = !settings_.follow_mode && ref_.has_value();
   if (pose_ && has_work && state_ != FollowerState::kStopped &&
       state_ != FollowerState::kFinished && stamp_ns > pose_ns_) {
     // Where the commands sent since the last pose should have taken the robot. After a gap
@@ -153,6 +160,8 @@ void FollowerCore::on_pose(const Pose2& pose, int64_t stamp_ns, bool dead_reckon
     double reach_rad = 0.0;
     if (gap_s <= kPredictedGap_s) {
       expected = predictor_.predict(*pose_, pose_ns_, stamp_ns);
+      reach_m = kJumpSlackPerMetre * std::hypot(expected.x_m - pose_->x_m,
+                                                expected.y_m - pose_->y_m);
     } else {
       reach_m = settings_.limits.v_max_m_s * gap_s;
       reach_rad = settings_.limits.w_max_rad_s * gap_s;

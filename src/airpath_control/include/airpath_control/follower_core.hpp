@@ -50,8 +50,9 @@ struct FollowerSettings {
   /// returns, when it goes on (0: drive on odometry as long as it lasts). Odometry drifts
   /// a few mm per metre; a short dropout is bridged, a long one is not driven blind.
   double dead_reckoning_max_s = 1.0;
-  /// A pose this far from where the commands sent since the last pose should have taken the
-  /// robot (the latency predictor's model): STOPPED ("pose jumped"). A restarted robot process
+  /// Path mode: a pose this far (plus half the predicted travel) from where the commands sent
+  /// since the last pose should have taken the robot (the latency predictor's model, for gaps
+  /// up to 1.5 s; beyond, from where the speed limits allow): STOPPED ("pose jumped"). A restarted robot process
   /// starts its odometry (in simulation, the world) from zero, a mislabelled rigid body flips;
   /// driving on from either would be driving blind (0: off).
   double pose_jump_m = 0.1;
