@@ -3,6 +3,7 @@
 // 0.10.2 accepts a peer it cannot resolve or reach and then discovers nothing, silently.
 #include <arpa/inet.h>
 #include <netdb.h>
+#include <netinet/in.h>
 #include <sys/socket.h>
 #include <unistd.h>
 #include <tinyxml2.h>
@@ -12,6 +13,7 @@
 #include <cerrno>
 #include <cstring>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "airpath_cli/deploy.hpp"
@@ -138,7 +140,16 @@ void check_cyclone_peers(const std::string& xml_file, uint32_t domain_id) {
             throw DeployError(xml_file, peer->GetLineNum(),
                               "<Peer> without an Address (give Address=\"host[:port]\")");
           }
-          if (const std::string why = unreachable(split_address(address)); !why.empty()) {
+          if (std::string_view(address).find("${") != std::string_view::npos) {
+            continue;  // Cyclone expands ${VAR} itself; the value is not known here
+          }
+          const PeerAddress split = split_address(address);
+          in_addr v4{};
+          if (inet_pton(AF_INET, split.host.c_str(), &v4) == 1 &&
+              IN_MULTICAST(ntohl(v4.s_addr))) {
+            continue;  // a multicast group, not a machine
+          }
+          if (const std::string why = unreachable(split); !why.empty()) {
             throw DeployError(xml_file, peer->GetLineNum(),
                               "peer '" + std::string(address) + "' is unreachable: " + why +
                                 "; fix the address (a machine of this deploy) or the network");

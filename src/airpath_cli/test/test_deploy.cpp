@@ -261,6 +261,12 @@ TEST(CyclonePeers, a_peer_without_an_address_is_refused_at_its_line_unless_for_a
     EXPECT_EQ(e.line(), 5);
     EXPECT_NE(e.message().find("<Peer> without an Address"), std::string::npos) << e.what();
   }
+  // Not checkable here, and not machines: passed on to Cyclone.
+  std::ofstream(xml) << "<CycloneDDS><Domain><Discovery><Peers>\n"
+                        "  <Peer Address=\"${ROBOT_IP}\"/>\n"
+                        "  <Peer Address=\"239.255.0.1\"/>\n"
+                        "</Peers></Discovery></Domain></CycloneDDS>\n";
+  EXPECT_NO_THROW(check_cyclone_peers(xml, 0));
   std::ofstream(xml) << "<CycloneDDS>\n  <Domain>\n</CycloneDDS>\n";
   try {
     check_cyclone_peers(xml, 0);

@@ -265,7 +265,8 @@ DecodeError ClientSession::handle_frame(std::span<const uint8_t> datagram, int64
     const int64_t step = static_cast<int64_t>(f) - last_frame_number_;
     bool reset = step <= -kResetFrames || step >= 100 * kResetFrames;
     if (step <= 0 && !reset) {
-      if (++older_run_ < kOlderRun) {
+      // A repeated number (Motive paused, or a duplicate datagram) is never a restart.
+      if (step == 0 || ++older_run_ < kOlderRun) {
         ++counters_.out_of_order;  // never overwrite a fresher pose with an older one
         return {};
       }

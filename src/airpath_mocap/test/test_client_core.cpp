@@ -323,6 +323,22 @@ TEST(ClientSession, natnet_2_9_server_is_parsed_with_its_own_version) {
   EXPECT_EQ(link.client.system_latency_s(), 0.0);  // no camera stamps before 3.0
 }
 
+TEST(ClientSession, a_repeated_frame_number_is_out_of_order_never_a_restart) {
+  // Motive paused (or a duplicated datagram): the same frame again and again.
+  Link link(mocap::SimMotiveSettings{});
+  link.sim.add_ground_truth(0, mocap::Pose2{0.3, 0.2, -1.0}, 0, 0);
+  link.connect();
+  ASSERT_FALSE(link.frame(5));
+  for (int i = 0; i < 10; ++i) {
+    ASSERT_FALSE(link.frame(5));
+  }
+  const auto& c = link.client.counters();
+  EXPECT_EQ(c.out_of_order, 10u);
+  EXPECT_EQ(c.server_restarts, 0u);
+  EXPECT_EQ(c.frame_number_resets, 0u);
+  EXPECT_EQ(link.client.state(), ClientSession::State::kStreaming);
+}
+
 TEST(ClientSession, unicast_sends_keepalives_and_echoes_and_reconnects_after_silence) {
   mocap::ClientSessionConfig c;
   c.unicast = true;

@@ -95,7 +95,8 @@ void check_cyclone_config(const Deploy& deploy);
 /// Checks that every unicast <Peer Address> of the Cyclone DDS configuration 'xml_file' that
 /// applies to 'domain_id' resolves and has a route from this machine (nothing is sent). Throws
 /// DeployError at the peer's line otherwise. A routable peer that is switched off cannot be told
-/// apart from one that starts later, and passes.
+/// apart from one that starts later, and passes; so do multicast groups and addresses with a
+/// ${VAR} that Cyclone expands itself.
 void check_cyclone_peers(const std::string& xml_file, uint32_t domain_id);
 
 /// Whether a process placed on 'host' runs on the machine called 'hostname': 'host' empty,
