@@ -33,6 +33,10 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/airpath_cliConfig.cmake
   DESTINATION share/airpath_cli/cmake)
 
 include(CTest)
+# tools/fuzz (libFuzzer, -DAIRPATH_FUZZ=ON) and the corpus replay test (label fuzz): seeded
+# with the shipped deploys.
+airpath_add_fuzz_target(deploy SOURCES test/fuzz/fuzz_deploy.cpp LIBRARIES airpath_cli
+  CORPUS ${CMAKE_CURRENT_SOURCE_DIR}/../../deploy)
 if(BUILD_TESTING)
   find_package(GTest REQUIRED)
   foreach(unit deploy cli)

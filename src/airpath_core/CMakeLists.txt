@@ -32,7 +32,7 @@ include(${CMAKE_CURRENT_LIST_DIR}/airpath_coreTargets.cmake)
 include(${CMAKE_CURRENT_LIST_DIR}/airpath_core-extras.cmake)
 ]=])
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/airpath_coreConfig.cmake cmake/airpath_core-extras.cmake
-  DESTINATION share/airpath_core/cmake)
+  cmake/fuzz_replay_main.cpp DESTINATION share/airpath_core/cmake)
 
 include(CTest)
 if(BUILD_TESTING)

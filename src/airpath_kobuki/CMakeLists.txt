@@ -49,6 +49,9 @@ install(DIRECTORY include/ DESTINATION include)
 install(DIRECTORY config/ DESTINATION share/${PROJECT_NAME}/config)
 
 include(CTest)
+# tools/fuzz (libFuzzer, -DAIRPATH_FUZZ=ON) and the corpus replay test (label fuzz).
+airpath_add_fuzz_target(packet_finder SOURCES test/fuzz/fuzz_packet_finder.cpp
+  LIBRARIES airpath_kobuki CORPUS ${CMAKE_CURRENT_SOURCE_DIR}/test/fuzz/seeds/packet_finder)
 if(BUILD_TESTING)
   find_package(GTest REQUIRED)
   set(unit_tests protocol_core packet_finder odometry_core driver_core sim_core serial_port)

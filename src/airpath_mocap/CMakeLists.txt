@@ -50,6 +50,9 @@ install(TARGETS bench_mocap RUNTIME DESTINATION lib/airpath_mocap)
 install(DIRECTORY include/ DESTINATION include)
 
 include(CTest)
+# tools/fuzz (libFuzzer, -DAIRPATH_FUZZ=ON) and the corpus replay test (label fuzz).
+airpath_add_fuzz_target(natnet SOURCES test/fuzz/fuzz_natnet.cpp LIBRARIES airpath_mocap_core
+  CORPUS ${CMAKE_CURRENT_SOURCE_DIR}/test/fixtures/natnet)
 if(BUILD_TESTING)
   add_subdirectory(test)
 endif()

@@ -49,6 +49,9 @@ install(FILES config/airpath_planning.param.yaml DESTINATION share/${PROJECT_NAM
 install(DIRECTORY include/ DESTINATION include)
 
 include(CTest)
+# tools/fuzz (libFuzzer, -DAIRPATH_FUZZ=ON) and the corpus replay test (label fuzz).
+airpath_add_fuzz_target(points_csv SOURCES test/fuzz/fuzz_points_csv.cpp
+  LIBRARIES airpath_planning_core CORPUS ${CMAKE_CURRENT_SOURCE_DIR}/test/fuzz/seeds/points_csv)
 if(BUILD_TESTING)
   find_package(GTest REQUIRED)
   include(GoogleTest)

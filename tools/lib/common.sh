@@ -16,12 +16,16 @@ AIRPATH_APT_PACKAGES=(
   python3-colcon-package-information
 )
 
+# tools/fuzz's compiler and its libFuzzer runtime (Debian 12: clang 14).
+AIRPATH_FUZZ_PACKAGES=(clang libclang-rt-14-dev)
+
 airpath_log() { printf '\033[1m[airpath]\033[0m %s\n' "$*" >&2; }
 
-# Installs whatever of AIRPATH_APT_PACKAGES is missing (or only unpacked, not configured).
+# Installs whatever of AIRPATH_APT_PACKAGES (and of the packages named as arguments) is missing
+# (or only unpacked, not configured).
 airpath_install_packages() {
   local missing=() pkg status
-  for pkg in "${AIRPATH_APT_PACKAGES[@]}"; do
+  for pkg in "${AIRPATH_APT_PACKAGES[@]}" "$@"; do
     status=$(dpkg-query -W -f='${db:Status-Abbrev}' "$pkg" 2>/dev/null || true)
     [[ "$status" == ii* ]] || missing+=("$pkg")
   done

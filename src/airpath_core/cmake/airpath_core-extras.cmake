@@ -1,3 +1,6 @@
+# Where this file (and fuzz_replay_main.cpp beside it) lives, for the functions below.
+set(AIRPATH_CORE_CMAKE_DIR "${CMAKE_CURRENT_LIST_DIR}")
+
 # airpath_register_components(<shared library target> <type> [<type> ...])
 #
 # Adds the index file share/airpath/components/${PROJECT_NAME} with one line `type;lib/<file>`
@@ -29,4 +32,33 @@ function(airpath_test_environment)
       "AIRPATH_PREFIX_PATH=${CMAKE_INSTALL_PREFIX}"
       "CYCLONEDDS_URI=<General><Interfaces><NetworkInterface name=\"lo\" multicast=\"true\"/></Interfaces></General>")
   endforeach()
+endfunction()
+
+# airpath_add_fuzz_target(<name> SOURCES <file>... LIBRARIES <target>... CORPUS <path>...)
+#
+# <file>s define LLVMFuzzerTestOneInput. With -DAIRPATH_FUZZ=ON (tools/fuzz: clang with
+# -fsanitize=fuzzer-no-link,address,undefined) this builds the libFuzzer program
+# lib/<project>/fuzz_<name> and installs share/airpath/fuzz/<name>.corpus listing the seed
+# paths. Otherwise, with BUILD_TESTING, the same entry point replays every CORPUS file and
+# folder in the test fuzz_<name>_corpus (label fuzz): the seeds and the regression cases.
+function(airpath_add_fuzz_target name)
+  cmake_parse_arguments(F "" "" "SOURCES;LIBRARIES;CORPUS" ${ARGN})
+  if(AIRPATH_FUZZ)
+    add_executable(fuzz_${name} ${F_SOURCES})
+    target_link_libraries(fuzz_${name} PRIVATE ${F_LIBRARIES})
+    target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
+    set_target_properties(fuzz_${name} PROPERTIES INSTALL_RPATH "$ORIGIN/../../lib"
+      INSTALL_RPATH_USE_LINK_PATH TRUE)
+    install(TARGETS fuzz_${name} RUNTIME DESTINATION lib/${PROJECT_NAME})
+    list(JOIN F_CORPUS "\n" _paths)
+    file(GENERATE OUTPUT "${CMAKE_CURRENT_BINARY_DIR}/fuzz/${name}.corpus"
+      CONTENT "lib/${PROJECT_NAME}/fuzz_${name}\n${_paths}\n")
+    install(FILES "${CMAKE_CURRENT_BINARY_DIR}/fuzz/${name}.corpus" DESTINATION share/airpath/fuzz)
+  elseif(BUILD_TESTING)
+    add_executable(test_fuzz_${name} ${F_SOURCES} "${AIRPATH_CORE_CMAKE_DIR}/fuzz_replay_main.cpp")
+    target_link_libraries(test_fuzz_${name} PRIVATE ${F_LIBRARIES})
+    target_compile_options(test_fuzz_${name} PRIVATE -Wall -Wextra -Wpedantic -Werror)
+    add_test(NAME fuzz_${name}_corpus COMMAND test_fuzz_${name} ${F_CORPUS})
+    set_tests_properties(fuzz_${name}_corpus PROPERTIES LABELS fuzz TIMEOUT 120)
+  endif()
 endfunction()
