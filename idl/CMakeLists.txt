@@ -20,9 +20,9 @@ add_library(airpath_idlc_cxx MODULE plugin/idlc_cxx_generator.c)
 set_target_properties(airpath_idlc_cxx PROPERTIES C_STANDARD 11 C_VISIBILITY_PRESET hidden)
 target_link_libraries(airpath_idlc_cxx PRIVATE CycloneDDS::idl)
 target_compile_options(airpath_idlc_cxx PRIVATE ${strict_warnings})
-if(AIRPATH_FUZZ)
-  # tools/fuzz instruments everything through CMAKE_C_FLAGS; idlc (not instrumented) loads
-  # this plugin, which must not need the sanitizer runtimes.
+if(CMAKE_C_FLAGS MATCHES "-fsanitize")
+  # tools/fuzz and tools/test --sanitize instrument everything through CMAKE_C_FLAGS; idlc
+  # (not instrumented) loads this plugin, which must not need the sanitizer runtimes.
   target_compile_options(airpath_idlc_cxx PRIVATE -fno-sanitize=all)
   target_link_options(airpath_idlc_cxx PRIVATE -fno-sanitize=all)
 endif()
