@@ -23,6 +23,11 @@ set_target_properties(bench_chain PROPERTIES INSTALL_RPATH "$ORIGIN/../../lib"
   INSTALL_RPATH_USE_LINK_PATH TRUE)
 install(TARGETS bench_chain RUNTIME DESTINATION lib/${PROJECT_NAME})
 
+# test_secure's participant from outside the deploy (no certificate, or forged documents).
+add_executable(intruder intruder.cpp)
+target_link_libraries(intruder airpath_core::airpath_core CLI11::CLI11)
+target_compile_options(intruder PRIVATE -Wall -Wextra -Wpedantic -Werror)
+
 include(CTest)
 if(BUILD_TESTING)
   find_package(airpath_cli REQUIRED)
@@ -30,7 +35,7 @@ if(BUILD_TESTING)
   find_package(nlohmann_json REQUIRED)
   find_package(yaml-cpp REQUIRED)
   # Each test drives the installed `airpath` as a user would, on its own DDS domain.
-  foreach(name run_deploy topic_tools sim_pipeline multihost faults)
+  foreach(name run_deploy topic_tools sim_pipeline multihost faults secure)
     add_executable(test_${name} test_${name}.cpp)
     target_link_libraries(test_${name} airpath_cli::airpath_cli GTest::gtest_main)
     target_compile_options(test_${name} PRIVATE -Wall -Wextra -Wpedantic -Werror)
@@ -44,6 +49,11 @@ if(BUILD_TESTING)
   target_link_libraries(test_sim_pipeline nlohmann_json::nlohmann_json)
   target_link_libraries(test_multihost nlohmann_json::nlohmann_json)
   target_link_libraries(test_faults nlohmann_json::nlohmann_json yaml-cpp)
+  target_link_libraries(test_secure nlohmann_json::nlohmann_json)
+  target_compile_definitions(test_secure PRIVATE INTRUDER_EXE="$<TARGET_FILE:intruder>"
+    AIRPATH_TOOLS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../tools")
+  # A secured end-to-end run (~1 min) with intruders, and the bad-input cases.
+  set_tests_properties(test_secure PROPERTIES LABELS "system;slow;secure" RUN_SERIAL TRUE)
   # Three network namespaces (root and iproute2 needed; CI runs as root), ~1 min.
   set_tests_properties(test_multihost PROPERTIES LABELS "system;slow;netns" RUN_SERIAL TRUE)
   set_tests_properties(test_faults PROPERTIES LABELS "system;slow;faults" RUN_SERIAL TRUE)

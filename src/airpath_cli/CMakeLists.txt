@@ -9,13 +9,15 @@ set(CMAKE_INSTALL_RPATH_USE_LINK_PATH ON)
 find_package(airpath_core REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(tinyxml2 REQUIRED)
+find_package(OpenSSL REQUIRED)
 set(strict_warnings -Wall -Wextra -Wpedantic -Werror)
 
-# The deploy loader, a library so other tools and tests can read deploy files too.
-add_library(airpath_cli SHARED src/deploy.cpp src/cyclone_peers.cpp)
+# The deploy loader and the DDS Security folder checks, a library so other tools and tests can read deploy files too.
+add_library(airpath_cli SHARED src/deploy.cpp src/cyclone_peers.cpp src/security.cpp)
 target_include_directories(airpath_cli PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
-target_link_libraries(airpath_cli PUBLIC airpath_core::airpath_core PRIVATE tinyxml2::tinyxml2)
+target_link_libraries(airpath_cli PUBLIC airpath_core::airpath_core PRIVATE tinyxml2::tinyxml2
+  OpenSSL::Crypto)
 target_compile_options(airpath_cli PRIVATE ${strict_warnings})
 
 add_executable(airpath src/main.cpp src/run.cpp src/components.cpp src/topic.cpp)

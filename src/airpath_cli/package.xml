@@ -10,6 +10,8 @@
   <depend>airpath_msgs</depend>
   <depend>libyaml-cpp-dev</depend>
   <depend>libtinyxml2-dev</depend>
+  <depend>libssl-dev</depend>
+  <exec_depend>openssl</exec_depend>
   <build_depend>libcli11-dev</build_depend>
   <test_depend>libgtest-dev</test_depend>
   <test_depend>airpath_examples</test_depend>

@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "airpath_core/entity.hpp"
+
 namespace airpath::cli {
 
 /// Environment variable through which `airpath run` hands its children the deploy clock epoch
@@ -25,6 +27,7 @@ struct RunOptions {
   double duration_s = 0.0;               ///< 0: until stopped
   std::string record_dir;                ///< --record: the evaluators' run folder (empty: theirs)
   std::optional<dds_domainid_t> domain;  ///< overrides the deploy's domain_id
+  std::string secure_dir;                ///< --secure: tools/make_certs folder (empty: open)
 };
 
 /// `airpath run`; returns the exit code.
@@ -33,15 +36,17 @@ int run_deploy(const RunOptions& options);
 /// `airpath components [TYPE]`; an empty 'type' lists every indexed type.
 int list_components(const std::string& type);
 
+// The topic verbs join a secured system with 'security' (none if null).
+
 /// `airpath topic list`: topics seen within 'wait_s' seconds.
-int topic_list(dds_domainid_t domain, double wait_s);
+int topic_list(dds_domainid_t domain, const core::SecurityFiles* security, double wait_s);
 
 /// `airpath topic echo`: prints 'count' samples (0: until interrupted) of 'topic' as YAML.
-int topic_echo(dds_domainid_t domain, const std::string& topic, uint64_t count, double wait_s);
+int topic_echo(dds_domainid_t domain, const core::SecurityFiles* security, const std::string& topic, uint64_t count, double wait_s);
 
 /// `airpath topic hz`: prints the reception rate of 'topic' once per second over the last
 /// 'window' samples, for 'duration_s' seconds (0: until interrupted).
-int topic_hz(dds_domainid_t domain, const std::string& topic, size_t window, double duration_s,
+int topic_hz(dds_domainid_t domain, const core::SecurityFiles* security, const std::string& topic, size_t window, double duration_s,
              double wait_s);
 
 }  // namespace airpath::cli

@@ -9,14 +9,18 @@
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "airpath_cli/deploy.hpp"
+#include "airpath_cli/security.hpp"
 #include "airpath_core/host.hpp"
 #include "commands.hpp"
 
@@ -170,6 +174,10 @@ int main(int argc, char** argv) {
                       "Stop after this many seconds of clock time (default: until stopped; an "
                       "upper bound for runs that end by themselves)")
     ->check(CLI::Range(0.0, airpath::core::Host::kMaxDurationS));
+  run_cmd->add_option("--secure", run.secure_dir,
+                      "Run with DDS Security: each process authenticates as DIR/PROCESS and "
+                      "encrypts as deploy/secure/governance.xml says (make DIR with "
+                      "tools/make_certs DIR)");
 
   std::string component_type;
   auto* components_cmd = app.add_subcommand(
@@ -208,6 +216,15 @@ int main(int argc, char** argv) {
     ->capture_default_str()
     ->check(CLI::NonNegativeNumber);
 
+  std::string secure_dir;
+  std::string identity = "observer";
+  for (auto* cmd : {list_cmd, echo_cmd, hz_cmd}) {
+    cmd->add_option("--secure", secure_dir,
+                    "Join a system run with --secure DIR, as the identity DIR/IDENTITY");
+    cmd->add_option("--identity", identity, "Identity of the --secure folder to use")
+      ->capture_default_str();
+  }
+
   // Only on the top-level help: subcommands inherit a footer set before they exist.
   app.footer("Verbs: " + verb_list() + ". Any other verb X runs airpath-X from next to this "
              "binary or <prefix>/lib/airpath.\n");
@@ -227,13 +244,24 @@ int main(int argc, char** argv) {
     if (components_cmd->parsed()) {
       return airpath::cli::list_components(component_type);
     }
+    std::optional<airpath::core::SecurityFiles> security;
+    if (!secure_dir.empty()) {
+      try {
+        security = airpath::cli::security_files(secure_dir, identity);
+        airpath::cli::check_security_files(*security, secure_dir, identity, std::time(nullptr));
+      } catch (const airpath::cli::DeployError& e) {
+        std::cerr << e.what() << '\n';
+        return airpath::core::kExitBadInput;
+      }
+    }
+    const airpath::core::SecurityFiles* sec = security ? &*security : nullptr;
     if (list_cmd->parsed()) {
-      return airpath::cli::topic_list(domain, list_wait_s);
+      return airpath::cli::topic_list(domain, sec, list_wait_s);
     }
     if (echo_cmd->parsed()) {
-      return airpath::cli::topic_echo(domain, topic, echo_count, topic_wait_s);
+      return airpath::cli::topic_echo(domain, sec, topic, echo_count, topic_wait_s);
     }
-    return airpath::cli::topic_hz(domain, topic, hz_window, hz_duration_s, topic_wait_s);
+    return airpath::cli::topic_hz(domain, sec, topic, hz_window, hz_duration_s, topic_wait_s);
   } catch (const std::exception& e) {
     std::cerr << "airpath: " << e.what() << '\n';
     return airpath::core::kExitFailure;

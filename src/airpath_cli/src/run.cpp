@@ -15,11 +15,13 @@
 #include <filesystem>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "airpath_cli/deploy.hpp"
+#include "airpath_cli/security.hpp"
 #include "airpath_core/log.hpp"
 #include "commands.hpp"
 
@@ -234,8 +236,9 @@ int supervise(const std::vector<Child>& children) {
 
 /// Runs 'process' in this OS process.
 int run_one(const Deploy& deploy, const DeployProcess& process, double duration_s,
-            const core::ComponentIndex& index) {
+            const core::ComponentIndex& index, std::optional<core::SecurityFiles> security) {
   core::ProcessSpec spec = process.spec;
+  spec.security = std::move(security);
   if (const char* epoch = std::getenv(kClockEpochEnv); epoch != nullptr && *epoch != '\0') {
     char* end = nullptr;
     errno = 0;
@@ -259,6 +262,20 @@ int run_one(const Deploy& deploy, const DeployProcess& process, double duration_
   }
 }
 
+/// The checked DDS Security files of 'process' in 'dir' (DIR/PROCESS/...), none if 'dir' is
+/// empty. Throws DeployError naming the file at fault.
+std::optional<core::SecurityFiles> secured(const std::string& dir, const DeployProcess& process) {
+  if (dir.empty()) {
+    return std::nullopt;
+  }
+  core::SecurityFiles files = security_files(dir, process.spec.name);
+  check_security_files(files, dir, process.spec.name,
+                       std::chrono::duration_cast<std::chrono::seconds>(
+                         std::chrono::system_clock::now().time_since_epoch())
+                         .count());
+  return files;
+}
+
 std::vector<Child> child_commands(const Deploy& deploy,
                                   const std::vector<const DeployProcess*>& processes,
                                   const RunOptions& options) {
@@ -280,6 +297,9 @@ std::vector<Child> child_commands(const Deploy& deploy,
     if (options.duration_s > 0.0) {
       child.argv.insert(child.argv.end(), {"--duration", number_text(options.duration_s)});
     }
+    if (!options.secure_dir.empty()) {
+      child.argv.insert(child.argv.end(), {"--secure", options.secure_dir});
+    }
     children.push_back(std::move(child));
   }
   return children;
@@ -300,6 +320,10 @@ int run_deploy(const RunOptions& options) {
   std::vector<ParamOverride> sets;
   RunOptions effective = options;  // what the children are started with
   effective.record_dir.clear();
+  if (!options.secure_dir.empty()) {
+    // The children may start elsewhere; the folder is given as the user meant it.
+    effective.secure_dir = std::filesystem::absolute(options.secure_dir).lexically_normal();
+  }
   try {
     for (const auto& text : options.sets) {
       sets.push_back(ParamOverride::parse(text));
@@ -353,7 +377,8 @@ int run_deploy(const RunOptions& options) {
                             deploy.process_names() + ")");
       }
       check_components(deploy, *process, index);
-      return run_one(deploy, *process, options.duration_s, index);
+      return run_one(deploy, *process, options.duration_s, index,
+                     secured(options.secure_dir, *process));
     }
     const std::string hostname = this_hostname();
     const auto local = local_processes(deploy, hostname);
@@ -368,6 +393,7 @@ int run_deploy(const RunOptions& options) {
     }
     for (const auto* p : local) {
       check_components(deploy, *p, index);
+      (void)secured(effective.secure_dir, *p);
     }
     if (const char* epoch = std::getenv(kClockEpochEnv); epoch == nullptr || *epoch == '\0') {
       setenv(kClockEpochEnv, std::to_string(wall_now_ns()).c_str(), 1);

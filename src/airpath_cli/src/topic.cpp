@@ -329,8 +329,8 @@ bool take_samples(dds_entity_t reader, F&& on_sample) {
 
 }  // namespace
 
-int topic_list(dds_domainid_t domain, double wait_s) {
-  const core::Participant participant(domain);
+int topic_list(dds_domainid_t domain, const core::SecurityFiles* security, double wait_s) {
+  const core::Participant participant(domain, security);
   core::WaitSet waitset(participant);
   Discovery discovery(participant, waitset);
   const auto deadline = Steady::now() + seconds(wait_s);
@@ -379,9 +379,9 @@ int topic_list(dds_domainid_t domain, double wait_s) {
   return core::kExitOk;
 }
 
-int topic_echo(dds_domainid_t domain, const std::string& topic, uint64_t count, double wait_s) {
+int topic_echo(dds_domainid_t domain, const core::SecurityFiles* security, const std::string& topic, uint64_t count, double wait_s) {
   SignalWatch signals;
-  const core::Participant participant(domain);
+  const core::Participant participant(domain, security);
   core::WaitSet waitset(participant);
   const core::GuardCondition interrupt(participant);
   const SignalWatch::Link link(signals, interrupt);
@@ -408,10 +408,10 @@ int topic_echo(dds_domainid_t domain, const std::string& topic, uint64_t count, 
   return core::kExitOk;
 }
 
-int topic_hz(dds_domainid_t domain, const std::string& topic, size_t window, double duration_s,
+int topic_hz(dds_domainid_t domain, const core::SecurityFiles* security, const std::string& topic, size_t window, double duration_s,
              double wait_s) {
   SignalWatch signals;
-  const core::Participant participant(domain);
+  const core::Participant participant(domain, security);
   core::WaitSet waitset(participant);
   const core::GuardCondition interrupt(participant);
   const SignalWatch::Link link(signals, interrupt);

@@ -29,6 +29,16 @@ bool accept_by_time(const dds_sample_info_t* info, void* arg) {
   return false;
 }
 
+/// 'handle' (to be checked by Entity as usual), or SecurityError naming the topic when DDS
+/// Security's access control refused the topic or endpoint: the permissions do not grant it.
+dds_entity_t permitted(dds_entity_t handle, const char* action, const std::string& topic) {
+  if (handle == DDS_RETCODE_NOT_ALLOWED_BY_SECURITY) {
+    throw SecurityError(std::string("the DDS Security permissions of this participant do not "
+                                    "allow it to ") + action + " '" + topic + "'");
+  }
+  return handle;
+}
+
 }  // namespace
 
 ReaderBase::ReaderBase(const Participant& participant, const dds_topic_descriptor_t* descriptor,
@@ -36,8 +46,9 @@ ReaderBase::ReaderBase(const Participant& participant, const dds_topic_descripto
 : topic_name_(std::move(topic_name)), qos_(qos) {
   validate(qos_);
   const DdsQos dds_qos(qos_);
-  topic_ = Entity(dds_create_topic(participant.get(), descriptor, topic_name_.c_str(), nullptr,
-                                   nullptr), "dds_create_topic");
+  topic_ = Entity(permitted(dds_create_topic(participant.get(), descriptor, topic_name_.c_str(),
+                                             nullptr, nullptr), "subscribe to", topic_name_),
+                  "dds_create_topic");
   if (qos_.time_based_filter_s > 0.0) {
     // A topic filter applies to one topic entity, and this reader has its own (above).
     filter_ = std::make_unique<TimeFilter>();
@@ -48,7 +59,8 @@ ReaderBase::ReaderBase(const Participant& participant, const dds_topic_descripto
     filter.arg = filter_.get();
     check(dds_set_topic_filter_extended(topic_.get(), &filter), "dds_set_topic_filter_extended");
   }
-  reader_ = Entity(dds_create_reader(participant.get(), topic_.get(), dds_qos.get(), nullptr),
+  reader_ = Entity(permitted(dds_create_reader(participant.get(), topic_.get(), dds_qos.get(),
+                                               nullptr), "subscribe to", topic_name_),
                    "dds_create_reader");
   check(dds_set_status_mask(reader_.get(), 0), "dds_set_status_mask");
 }
@@ -130,9 +142,11 @@ WriterBase::WriterBase(const Participant& participant, const dds_topic_descripto
 : topic_name_(std::move(topic_name)), qos_(qos), clock_(clock) {
   validate(qos_);
   const DdsQos dds_qos(qos_);
-  topic_ = Entity(dds_create_topic(participant.get(), descriptor, topic_name_.c_str(), nullptr,
-                                   nullptr), "dds_create_topic");
-  writer_ = Entity(dds_create_writer(participant.get(), topic_.get(), dds_qos.get(), nullptr),
+  topic_ = Entity(permitted(dds_create_topic(participant.get(), descriptor, topic_name_.c_str(),
+                                             nullptr, nullptr), "publish", topic_name_),
+                  "dds_create_topic");
+  writer_ = Entity(permitted(dds_create_writer(participant.get(), topic_.get(), dds_qos.get(),
+                                               nullptr), "publish", topic_name_),
                    "dds_create_writer");
   check(dds_set_status_mask(writer_.get(), 0), "dds_set_status_mask");
 }

@@ -2,6 +2,7 @@
 #include "airpath_core/entity.hpp"
 
 #include <cstdlib>
+#include <memory>
 
 namespace airpath::core {
 
@@ -12,6 +13,46 @@ DdsError::DdsError(const char* call, dds_return_t rc)
 
 Participant::Participant(dds_domainid_t domain_id)
 : entity_(dds_create_participant(domain_id, nullptr, nullptr), "dds_create_participant") {}
+
+Participant::Participant(dds_domainid_t domain_id, const SecurityFiles* security) {
+  if (security == nullptr) {
+    entity_ = Entity(dds_create_participant(domain_id, nullptr, nullptr), "dds_create_participant");
+    return;
+  }
+  const std::unique_ptr<dds_qos_t, decltype(&dds_delete_qos)> qos(dds_create_qos(),
+                                                                   &dds_delete_qos);
+  // Property names and plugin entry points: dds/security/dds_security_api_defs.h and the
+  // defaults of Cyclone's <Security> configuration (ddsi_cfgelems.h).
+  const std::pair<const char*, std::string> properties[] = {
+    {"dds.sec.auth.library.path", "dds_security_auth"},
+    {"dds.sec.auth.library.init", "init_authentication"},
+    {"dds.sec.auth.library.finalize", "finalize_authentication"},
+    {"dds.sec.access.library.path", "dds_security_ac"},
+    {"dds.sec.access.library.init", "init_access_control"},
+    {"dds.sec.access.library.finalize", "finalize_access_control"},
+    {"dds.sec.crypto.library.path", "dds_security_crypto"},
+    {"dds.sec.crypto.library.init", "init_crypto"},
+    {"dds.sec.crypto.library.finalize", "finalize_crypto"},
+    {"dds.sec.auth.identity_ca", "file:" + security->identity_ca},
+    {"dds.sec.auth.identity_certificate", "file:" + security->identity_certificate},
+    {"dds.sec.auth.private_key", "file:" + security->private_key},
+    {"dds.sec.access.permissions_ca", "file:" + security->permissions_ca},
+    {"dds.sec.access.governance", "file:" + security->governance},
+    {"dds.sec.access.permissions", "file:" + security->permissions},
+  };
+  for (const auto& [name, value] : properties) {
+    dds_qset_prop(qos.get(), name, value.c_str());
+  }
+  const dds_entity_t handle = dds_create_participant(domain_id, qos.get(), nullptr);
+  if (handle < 0) {
+    // Cyclone has printed the plugin's reason (which check, often which file) on stderr.
+    throw SecurityError("DDS Security refused the participant (" + retcode_text(handle) +
+                        ") with identity " + security->identity_certificate +
+                        " and permissions " + security->permissions +
+                        "; Cyclone's message above says why");
+  }
+  entity_ = Entity(handle, "dds_create_participant");
+}
 
 dds_domainid_t Participant::domain_id() const {
   dds_domainid_t id = 0;

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <set>
 #include <thread>
 
@@ -103,7 +104,14 @@ int Host::run(double duration_s) {
   }
   auto log = make_logger(spec_.name.empty() ? "host" : spec_.name);
   SignalThread signals(*this);
-  Participant participant(spec_.domain_id);
+  // A refused identity or document is bad input, like a bad parameter.
+  std::optional<Participant> secured;
+  try {
+    secured.emplace(spec_.domain_id, spec_.security ? &*spec_.security : nullptr);
+  } catch (const SecurityError& e) {
+    throw ConfigError(e.what());
+  }
+  const Participant& participant = *secured;
   const Clock clock(spec_.clock_rate, spec_.clock_epoch_ns);
   Executor exec(participant, clock, spec_.threads);
   std::vector<Running> running;
@@ -150,6 +158,9 @@ int Host::run(double duration_s) {
         r.component->configure(*r.context);
       } catch (const ConfigError& e) {
         throw at_instance(inst, e);
+      } catch (const SecurityError& e) {
+        throw at_instance(inst, ConfigError(std::string(e.what()) + " (granted by " +
+                                            spec_.security->permissions + ")"));
       }
       Component* c = r.component.get();
       exec.set_error_handler(strand, [this, c, &exec, &strand, name = inst.name, log,

@@ -1,6 +1,7 @@
 // Copyright 2026 airpath developers. Apache-2.0.
 #include "airpath_kobuki/kobuki_driver.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <tuple>
 #include <type_traits>
@@ -54,6 +55,10 @@ struct KobukiDriver::Impl {
   std::unique_ptr<core::Writer<msg::RobotState>> state_writer;
   std::unique_ptr<core::Writer<msg::Diagnostics>> diag_writer;
   std::unique_ptr<core::Reader<msg::VelocityCommand>> cmd_reader;
+  // Who drives this robot: the writers (DDS publication handles) whose commands were accepted,
+  // and how many were. More than one writer is a restarted follower, or two of them fighting.
+  std::vector<dds_instance_handle_t> cmd_writers;
+  uint64_t commands_accepted = 0;
 
   // Declared before the reader thread and its port, so they are destroyed after them.
   std::unique_ptr<core::GuardCondition> guard;
@@ -311,6 +316,8 @@ struct KobukiDriver::Impl {
     kv.add("commands_sent", core->commands_sent());
     kv.add("command_timeouts", core->command_timeouts());
     kv.add("rejected_commands", core->rejected_commands());
+    kv.add("commands_accepted", commands_accepted);
+    kv.add("command_writers", cmd_writers.size());
     kv.add("write_errors", write_errors);
     kv.add("dropped_bytes", dropped_bytes);
     kv.add("v_sent_m_s", core->last_sent().v_m_s);
@@ -363,7 +370,7 @@ struct KobukiDriver::Impl {
     }
   }
 
-  void on_command(const msg::VelocityCommand& m) {
+  void on_command(const msg::VelocityCommand& m, const dds_sample_info_t& info) {
     if (m.robot_id != config.robot_id) {
       return;
     }
@@ -376,6 +383,15 @@ struct KobukiDriver::Impl {
       return;
     }
     write(tx);
+    ++commands_accepted;
+    if (std::find(cmd_writers.begin(), cmd_writers.end(), info.publication_handle) ==
+        cmd_writers.end()) {
+      cmd_writers.push_back(info.publication_handle);
+      if (cmd_writers.size() > 1) {
+        ctx->log().warn("control/cmd_vel: commands from another writer ({} so far): a restarted "
+                        "follower, or a second one driving this robot?", cmd_writers.size());
+      }
+    }
     if (commands_timed_out_ns >= 0) {
       // The laptop is back (restarted, or its link restored): say how long the robot waited.
       ctx->log().info("control/cmd_vel back after {:.2f} s of zero",
@@ -415,7 +431,7 @@ void KobukiDriver::configure(core::Context& ctx) {
   s.diag_writer = ctx.create_writer<msg::Diagnostics>("diagnostics", "state");
   s.cmd_reader = ctx.create_reader<msg::VelocityCommand>(
     "control/cmd_vel", "command",
-    [&s](const msg::VelocityCommand& m, const dds_sample_info_t&) { s.on_command(m); });
+    [&s](const msg::VelocityCommand& m, const dds_sample_info_t& info) { s.on_command(m, info); });
   s.guard = std::make_unique<core::GuardCondition>(ctx.participant());
   s.guard_registration =
     ctx.executor().add_condition(ctx.strand(), s.guard->get(), [&s] { s.on_serial_ready(); });
@@ -446,6 +462,8 @@ void KobukiDriver::deactivate() {
   }
   s.reader.reset();
   s.fd.reset();
+  s.ctx->log().info("control/cmd_vel: {} command(s) accepted from {} writer(s)",
+                    s.commands_accepted, s.cmd_writers.size());
   s.core->disconnect("driver stopped");
   s.publish_state(true);
 }

@@ -47,11 +47,26 @@ class Entity {
   dds_entity_t handle_ = 0;
 };
 
+/// The DDS Security files of one participant, as paths: OMG DDS Security 1.1 builtin plugins
+/// (PKI-DH authentication, permissions access control, AES-GCM-GMAC crypto), which Cyclone
+/// loads by name (dds_security_auth, _ac, _crypto; in Debian's libddsc0debian).
+struct SecurityFiles {
+  std::string identity_ca;           ///< CA certificate that signed the identities (PEM)
+  std::string identity_certificate;  ///< this participant's certificate (PEM)
+  std::string private_key;           ///< its private key (PEM, not password protected)
+  std::string permissions_ca;        ///< CA certificate that signed the two documents (PEM)
+  std::string governance;            ///< signed governance document (S/MIME)
+  std::string permissions;           ///< signed permissions of this identity (S/MIME)
+};
+
 /// A domain participant.
 class Participant {
  public:
   /// Creates a participant on 'domain_id' (DDS_DOMAIN_DEFAULT: from the Cyclone config).
   explicit Participant(dds_domainid_t domain_id = DDS_DOMAIN_DEFAULT);
+  /// Creates a participant that authenticates and encrypts with 'security' (none if null).
+  /// Throws SecurityError if Cyclone's security plugins refuse the files.
+  Participant(dds_domainid_t domain_id, const SecurityFiles* security);
   dds_entity_t get() const noexcept { return entity_.get(); }
   /// The domain id actually used.
   dds_domainid_t domain_id() const;

@@ -49,6 +49,13 @@ class DdsError : public ComponentError {
   dds_return_t code_;
 };
 
+/// DDS Security refused something: a participant's identity or documents, or an endpoint the
+/// permissions do not grant.
+class SecurityError : public ComponentError {
+ public:
+  using ComponentError::ComponentError;
+};
+
 /// Returns 'rc' when it is not negative, throws DdsError naming 'call' otherwise.
 ///
 /// Every dds_* call in the project goes through this (entities are positive handles, return

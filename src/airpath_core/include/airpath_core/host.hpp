@@ -7,11 +7,13 @@
 #include <atomic>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "airpath_core/component.hpp"
 #include "airpath_core/component_index.hpp"
+#include "airpath_core/entity.hpp"
 
 namespace airpath::core {
 
@@ -22,6 +24,7 @@ struct ProcessSpec {
   double clock_rate = 1.0;                  ///< simulated time runs this much faster than real time
   int64_t clock_epoch_ns = -1;              ///< shared clock epoch (<0: now)
   dds_domainid_t domain_id = DDS_DOMAIN_DEFAULT;
+  std::optional<SecurityFiles> security;    ///< DDS Security identity and documents; none: open
   std::vector<InstanceSpec> instances;
 };
 
