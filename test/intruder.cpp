@@ -3,8 +3,9 @@
 // control/cmd_vel at --rate_hz (a robot turning on the spot, unmistakable in a run) and counts
 // what it receives of control/cmd_vel and robot/pose. Without security files it is an open
 // participant (no certificate); with them it uses whatever identity and documents it is given,
-// forged ones included. Prints one line of counts and exits 0; exits 3 if DDS Security refused
-// its own participant or endpoints locally (the line says which).
+// forged ones included. Prints one line of counts ("refused" for a reader its own permissions
+// do not allow) and exits 0; exits 3 if DDS Security refused its participant or its writer
+// locally (the line says which).
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
@@ -48,6 +49,8 @@ int main(int argc, char** argv) {
   uint64_t got_commands = 0;
   uint64_t got_poses = 0;
   size_t matched = 0;
+  bool reading_commands = false;
+  bool reading_poses = false;
   try {
     const core::Participant participant(static_cast<dds_domainid_t>(domain),
                                         secured ? &files : nullptr);
@@ -58,17 +61,26 @@ int main(int argc, char** argv) {
                                               core::qos_profile("command"), &clock);
     dds_instance_handle_t own = 0;
     core::check(dds_get_instance_handle(writer.get(), &own), "dds_get_instance_handle");
-    core::Reader<msg::VelocityCommand> commands(
-      participant, "control/cmd_vel", core::qos_profile("command"), exec, strand,
-      [&](const msg::VelocityCommand&, const dds_sample_info_t& info) {
-        // Its own samples come back through the local reader: count the others only.
-        got_commands += info.publication_handle != own ? 1 : 0;
-      });
-    core::Reader<msg::Pose2D> poses(participant, "robot/pose", core::qos_profile("pose"), exec,
-                                    strand,
-                                    [&](const msg::Pose2D&, const dds_sample_info_t&) {
-                                      ++got_poses;
-                                    });
+    // Reading is secondary: permissions that grant only the write leave the counts "refused".
+    std::unique_ptr<core::Reader<msg::VelocityCommand>> commands;
+    std::unique_ptr<core::Reader<msg::Pose2D>> poses;
+    try {
+      commands = std::make_unique<core::Reader<msg::VelocityCommand>>(
+        participant, "control/cmd_vel", core::qos_profile("command"), exec, strand,
+        [&](const msg::VelocityCommand&, const dds_sample_info_t& info) {
+          // Its own samples come back through the local reader: count the others only.
+          got_commands += info.publication_handle != own ? 1 : 0;
+        });
+    } catch (const core::SecurityError&) {
+    }
+    try {
+      poses = std::make_unique<core::Reader<msg::Pose2D>>(
+        participant, "robot/pose", core::qos_profile("pose"), exec, strand,
+        [&](const msg::Pose2D&, const dds_sample_info_t&) { ++got_poses; });
+    } catch (const core::SecurityError&) {
+    }
+    reading_commands = commands != nullptr;
+    reading_poses = poses != nullptr;
     const int64_t period_ns = static_cast<int64_t>(1e9 / rate_hz);
     const int64_t end_ns = clock.now_ns() + static_cast<int64_t>(duration_s * 1e9);
     core::Timer tick(exec, strand, period_ns, [&] {
@@ -80,8 +92,8 @@ int main(int argc, char** argv) {
       m.w_rad_s = 2.0;
       writer.write(m);
       ++written;
-      // Its own reader (same participant) always matches: count the others.
-      matched = std::max(matched, writer.matched_readers() - 1);
+      // Its own reader (same participant), if it has one, matches: count the others.
+      matched = std::max(matched, writer.matched_readers() - (reading_commands ? 1 : 0));
       if (clock.now_ns() >= end_ns) {
         exec.stop();
       }
@@ -95,8 +107,12 @@ int main(int argc, char** argv) {
     std::cerr << "intruder: " << e.what() << '\n';
     return 1;
   }
+  const auto count = [](bool reading, uint64_t n) {
+    return reading ? std::to_string(n) : std::string("refused");
+  };
   std::cout << "intruder: wrote " << written << " control/cmd_vel at " << rate_hz
             << " Hz, matched readers " << matched << ", received control/cmd_vel "
-            << got_commands << " robot/pose " << got_poses << std::endl;
+            << count(reading_commands, got_commands) << " robot/pose "
+            << count(reading_poses, got_poses) << std::endl;
   return 0;
 }

@@ -8,7 +8,7 @@ AIRPATH_APT_PACKAGES=(
   build-essential cmake git python3 pkg-config iproute2
   cyclonedds-dev cyclonedds-tools
   libyaml-cpp-dev libcli11-dev libspdlog-dev libeigen3-dev libopencv-dev
-  nlohmann-json3-dev libtinyxml2-dev libssl-dev openssl libgtest-dev libgmock-dev libbenchmark-dev python3-scipy
+  nlohmann-json3-dev libtinyxml2-dev libssl-dev openssl tcpdump libgtest-dev libgmock-dev libbenchmark-dev python3-scipy
   colcon python3-colcon-core python3-colcon-cmake python3-colcon-ros
   python3-colcon-test-result python3-colcon-package-selection python3-colcon-parallel-executor
   python3-colcon-output python3-colcon-defaults python3-colcon-library-path

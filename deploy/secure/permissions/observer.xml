@@ -1,8 +1,9 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!-- DDS Security permissions of the 'observer' identity (OMG DDS Security 1.1, section 9.4.1.3).
-     For watching a secured system (airpath topic echo/hz/list --secure DIR/observer): reads every topic, publishes none.
+     For watching a secured system (airpath topic list/echo/hz --secure DIR): reads every topic,
+     publishes none.
      tools/make_certs fills in the subject (that of the identity certificate) and the validity,
-     and signs the result with the project CA into DIR/observer/permissions.p7s. -->
+     and signs the result with the permissions CA into DIR/observer/permissions.p7s. -->
 <dds xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance"
      xsi:noNamespaceSchemaLocation="http://www.omg.org/spec/DDS-SECURITY/20170901/omg_shared_ca_permissions.xsd">
   <permissions>

@@ -1,8 +1,10 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!-- DDS Security permissions of the 'robot' identity (OMG DDS Security 1.1, section 9.4.1.3).
-     The robot: kobuki_driver takes commands; pose_fusion turns mocap and odometry into robot/pose.
+     The robot: kobuki_driver takes the commands and publishes odometry and state, pose_fusion
+     and odometry_pose publish robot/pose, the camera streams its frames. sim/ground_truth is
+     sim_kobuki's (simulation only): drop it from a lab deployment's copy.
      tools/make_certs fills in the subject (that of the identity certificate) and the validity,
-     and signs the result with the project CA into DIR/robot/permissions.p7s. -->
+     and signs the result with the permissions CA into DIR/robot/permissions.p7s. -->
 <dds xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance"
      xsi:noNamespaceSchemaLocation="http://www.omg.org/spec/DDS-SECURITY/20170901/omg_shared_ca_permissions.xsd">
   <permissions>
@@ -13,8 +15,11 @@
         <domains><id_range><min>0</min><max>230</max></id_range></domains>
         <publish>
           <topics>
-            <topic>robot/*</topic>
-            <topic>camera/*</topic>
+            <topic>robot/odometry</topic>
+            <topic>robot/pose_odom</topic>
+            <topic>robot/pose</topic>
+            <topic>robot/state</topic>
+            <topic>camera/image</topic>
             <topic>sim/ground_truth</topic>
             <topic>diagnostics</topic>
           </topics>
@@ -22,9 +27,9 @@
         <subscribe>
           <topics>
             <topic>control/cmd_vel</topic>
-            <topic>mocap/*</topic>
-            <topic>robot/*</topic>
-            <topic>gesture/command</topic>
+            <topic>mocap/rigid_body</topic>
+            <topic>robot/odometry</topic>
+            <topic>robot/pose</topic>
           </topics>
         </subscribe>
       </allow_rule>

@@ -6,6 +6,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
@@ -21,6 +22,7 @@
 
 #include "airpath_cli/deploy.hpp"
 #include "airpath_cli/security.hpp"
+#include "airpath_core/error.hpp"
 #include "airpath_core/host.hpp"
 #include "commands.hpp"
 
@@ -218,12 +220,18 @@ int main(int argc, char** argv) {
 
   std::string secure_dir;
   std::string identity = "observer";
+  std::vector<CLI::Option*> identity_options;
   for (auto* cmd : {list_cmd, echo_cmd, hz_cmd}) {
     cmd->add_option("--secure", secure_dir,
                     "Join a system run with --secure DIR, as the identity DIR/IDENTITY");
-    cmd->add_option("--identity", identity, "Identity of the --secure folder to use")
-      ->capture_default_str();
+    identity_options.push_back(
+      cmd->add_option("--identity", identity, "Identity of the --secure folder to use")
+        ->capture_default_str());
   }
+  const auto identity_option_given = [&] {
+    return std::any_of(identity_options.begin(), identity_options.end(),
+                       [](const CLI::Option* o) { return o->count() > 0; });
+  };
 
   // Only on the top-level help: subcommands inherit a footer set before they exist.
   app.footer("Verbs: " + verb_list() + ". Any other verb X runs airpath-X from next to this "
@@ -253,6 +261,9 @@ int main(int argc, char** argv) {
         std::cerr << e.what() << '\n';
         return airpath::core::kExitBadInput;
       }
+    } else if (identity_option_given()) {
+      std::cerr << "airpath topic: --identity needs --secure DIR (the folder of the identity)\n";
+      return airpath::core::kExitBadInput;
     }
     const airpath::core::SecurityFiles* sec = security ? &*security : nullptr;
     if (list_cmd->parsed()) {
@@ -262,6 +273,9 @@ int main(int argc, char** argv) {
       return airpath::cli::topic_echo(domain, sec, topic, echo_count, topic_wait_s);
     }
     return airpath::cli::topic_hz(domain, sec, topic, hz_window, hz_duration_s, topic_wait_s);
+  } catch (const airpath::core::SecurityError& e) {
+    std::cerr << "airpath: " << e.what() << '\n';
+    return airpath::core::kExitBadInput;
   } catch (const std::exception& e) {
     std::cerr << "airpath: " << e.what() << '\n';
     return airpath::core::kExitFailure;

@@ -14,6 +14,7 @@
 #include <openssl/x509.h>
 #include <tinyxml2.h>
 
+#include <algorithm>
 #include <cctype>
 #include <cstdio>
 #include <ctime>
@@ -21,6 +22,7 @@
 #include <memory>
 #include <set>
 #include <utility>
+#include <vector>
 
 #include "airpath_cli/deploy.hpp"
 
@@ -36,6 +38,8 @@ using Cert = std::unique_ptr<X509, Deleter<X509, X509_free>>;
 using Key = std::unique_ptr<EVP_PKEY, Deleter<EVP_PKEY, EVP_PKEY_free>>;
 using Pkcs7 = std::unique_ptr<PKCS7, Deleter<PKCS7, PKCS7_free>>;
 using Store = std::unique_ptr<X509_STORE, Deleter<X509_STORE, X509_STORE_free>>;
+void free_cert_stack(STACK_OF(X509) * s) { sk_X509_free(s); }  // the certificates stay owned
+using Certs = std::unique_ptr<STACK_OF(X509), Deleter<STACK_OF(X509), free_cert_stack>>;
 
 /// How to fix a problem with the files of identity 'name' in 'dir'.
 std::string remake(const std::string& dir, const std::string& name) {
@@ -105,55 +109,50 @@ void check_validity(const X509* cert, const std::string& path, int64_t now_s,
   }
 }
 
-/// A distinguished name as a set of (attribute, value), the way DDS Security compares them
-/// (attribute order does not matter).
-using Subject = std::set<std::pair<std::string, std::string>>;
-
-Subject subject_of(const X509* cert) {
-  Subject subject;
-  const X509_NAME* name = X509_get_subject_name(cert);
-  for (int i = 0; i < X509_NAME_entry_count(name); ++i) {
-    const X509_NAME_ENTRY* entry = X509_NAME_get_entry(name, i);
-    const char* key = OBJ_nid2sn(OBJ_obj2nid(X509_NAME_ENTRY_get_object(entry)));
-    const ASN1_STRING* data = X509_NAME_ENTRY_get_data(entry);
-    subject.emplace(key != nullptr ? key : "?",
-                    std::string(reinterpret_cast<const char*>(ASN1_STRING_get0_data(data)),
-                                static_cast<size_t>(ASN1_STRING_length(data))));
-  }
-  return subject;
-}
-
 std::string trim(std::string s) {
   const auto first = s.find_first_not_of(" \t\r\n");
   const auto last = s.find_last_not_of(" \t\r\n");
   return first == std::string::npos ? std::string() : s.substr(first, last - first + 1);
 }
 
-/// "CN=robot, O=airpath" as a Subject; attribute names are compared in upper case.
-Subject parse_subject(const std::string& text) {
-  Subject subject;
-  size_t start = 0;
-  while (start <= text.size()) {
-    const size_t comma = std::min(text.find(',', start), text.size());
-    const std::string part = text.substr(start, comma - start);
-    const size_t eq = part.find('=');
-    if (eq != std::string::npos) {
-      std::string key = trim(part.substr(0, eq));
-      for (auto& c : key) {
-        c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
-      }
-      subject.emplace(key, trim(part.substr(eq + 1)));
-    }
-    start = comma + 1;
+/// The attribute=value tokens of the identity certificate's subject ("CN=robot", "O=airpath").
+std::vector<std::string> subject_of(const X509* cert) {
+  std::vector<std::string> tokens;
+  const X509_NAME* name = X509_get_subject_name(cert);
+  for (int i = 0; i < X509_NAME_entry_count(name); ++i) {
+    const X509_NAME_ENTRY* entry = X509_NAME_get_entry(name, i);
+    const char* key = OBJ_nid2sn(OBJ_obj2nid(X509_NAME_ENTRY_get_object(entry)));
+    const ASN1_STRING* data = X509_NAME_ENTRY_get_data(entry);
+    tokens.push_back(std::string(key != nullptr ? key : "?") + "=" +
+                     std::string(reinterpret_cast<const char*>(ASN1_STRING_get0_data(data)),
+                                 static_cast<size_t>(ASN1_STRING_length(data))));
   }
-  return subject;
+  return tokens;
 }
 
-std::string subject_text(const Subject& subject) {
-  // Most specific first, as tools/make_certs writes it: CN=robot,O=airpath.
+/// Whether a grant's subject_name names the identity, as Cyclone 0.10.2's access control does
+/// (measured): the text is split at ',', '/' and '|' without trimming, attribute names are case
+/// sensitive, and every attribute=value of the certificate must be among the tokens.
+bool grant_names(const std::string& grant, const std::vector<std::string>& identity) {
+  std::set<std::string> tokens;
+  size_t start = 0;
+  while (start <= grant.size()) {
+    const size_t end = std::min(grant.find_first_of(",/|", start), grant.size());
+    tokens.insert(grant.substr(start, end - start));
+    start = end + 1;
+  }
+  for (const auto& t : identity) {
+    if (tokens.count(t) == 0) {
+      return false;
+    }
+  }
+  return !identity.empty();
+}
+
+std::string subject_text(const std::vector<std::string>& identity) {
   std::string out;
-  for (auto it = subject.begin(); it != subject.end(); ++it) {
-    out += (out.empty() ? "" : ",") + it->first + "=" + it->second;
+  for (const auto& t : identity) {
+    out += (out.empty() ? "" : ",") + t;
   }
   return out;
 }
@@ -171,12 +170,17 @@ std::string signed_content(const std::string& path, X509* ca, const std::string&
   }
   const Store store(X509_STORE_new());
   const Bio out(BIO_new(BIO_s_mem()));
-  if (!store || !out || X509_STORE_add_cert(store.get(), ca) != 1) {
+  const Certs signers(sk_X509_new_null());
+  if (!store || !out || !signers || X509_STORE_add_cert(store.get(), ca) != 1 ||
+      sk_X509_push(signers.get(), ca) <= 0) {
     throw DeployError(path, 0, "cannot check its signature: out of memory" + openssl_reason());
   }
   // PKCS7_TEXT: the signed part starts with a text/plain MIME header (openssl smime -text),
-  // as Cyclone's access control plugin reads it.
-  if (PKCS7_verify(p7.get(), nullptr, store.get(), content.get(), out.get(), PKCS7_TEXT) != 1) {
+  // as Cyclone's access control plugin reads it. PKCS7_NOINTERN: the signer must be the CA
+  // itself, not a certificate the document brings along (which Cyclone 0.10.2 would accept
+  // if it chains to the CA: tools/make_certs keeps identities under another CA for that).
+  if (PKCS7_verify(p7.get(), signers.get(), store.get(), content.get(), out.get(),
+                   PKCS7_TEXT | PKCS7_NOINTERN) != 1) {
     throw DeployError(path, 0, "the signature does not verify against " + ca_path +
                                  openssl_reason() +
                                  ": changed after signing, or signed by another CA; sign it "
@@ -187,18 +191,57 @@ std::string signed_content(const std::string& path, X509* ca, const std::string&
   return std::string(data, static_cast<size_t>(size));
 }
 
-/// An xs:dateTime of the permissions (YYYY-MM-DDTHH:MM:SS, UTC) in s since the Unix epoch.
+/// A permissions xs:dateTime in s since the Unix epoch, as strictly as Cyclone reads it:
+/// YYYY-MM-DDTHH:MM:SS, then nothing (UTC), Z, or an offset +HH:MM / -HH:MM.
 bool parse_date_time(const char* text, int64_t& out) {
-  std::tm tm{};
-  int used = 0;
-  if (text == nullptr || std::sscanf(text, "%4d-%2d-%2dT%2d:%2d:%2d%n", &tm.tm_year, &tm.tm_mon,
-                                     &tm.tm_mday, &tm.tm_hour, &tm.tm_min, &tm.tm_sec,
-                                     &used) != 6) {
+  if (text == nullptr) {
     return false;
   }
-  tm.tm_year -= 1900;
-  tm.tm_mon -= 1;
-  out = static_cast<int64_t>(timegm(&tm));
+  const std::string t = trim(text);
+  const auto digits = [&](size_t at, size_t n, int& value) {
+    value = 0;
+    for (size_t i = at; i < at + n; ++i) {
+      if (i >= t.size() || !std::isdigit(static_cast<unsigned char>(t[i]))) {
+        return false;
+      }
+      value = value * 10 + (t[i] - '0');
+    }
+    return true;
+  };
+  int year = 0, month = 0, day = 0, hour = 0, minute = 0, second = 0;
+  if (t.size() < 19 || !digits(0, 4, year) || t[4] != '-' || !digits(5, 2, month) ||
+      t[7] != '-' || !digits(8, 2, day) || t[10] != 'T' || !digits(11, 2, hour) ||
+      t[13] != ':' || !digits(14, 2, minute) || t[16] != ':' || !digits(17, 2, second)) {
+    return false;
+  }
+  int offset_s = 0;
+  const std::string zone = t.substr(19);
+  if (zone == "Z" || zone.empty()) {
+    offset_s = 0;
+  } else if (zone.size() == 6 && (zone[0] == '+' || zone[0] == '-') && zone[3] == ':') {
+    int oh = 0, om = 0;
+    if (!digits(20, 2, oh) || !digits(23, 2, om) || oh > 14 || om > 59) {
+      return false;
+    }
+    offset_s = (zone[0] == '+' ? 1 : -1) * (oh * 3600 + om * 60);
+  } else {
+    return false;
+  }
+  static constexpr int kDays[] = {31, 28, 31, 30, 31, 30, 31, 31, 30, 31, 30, 31};
+  const bool leap = (year % 4 == 0 && year % 100 != 0) || year % 400 == 0;
+  if (year < 1970 || year > 2262 || month < 1 || month > 12 || day < 1 ||
+      day > kDays[month - 1] + (month == 2 && leap ? 1 : 0) || hour > 23 || minute > 59 ||
+      second > 59) {
+    return false;
+  }
+  std::tm tm{};
+  tm.tm_year = year - 1900;
+  tm.tm_mon = month - 1;
+  tm.tm_mday = day;
+  tm.tm_hour = hour;
+  tm.tm_min = minute;
+  tm.tm_sec = second;
+  out = static_cast<int64_t>(timegm(&tm)) - offset_s;
   return true;
 }
 
@@ -207,7 +250,8 @@ const char* child_text(const tinyxml2::XMLElement* e, const char* name) {
   return child != nullptr ? child->GetText() : nullptr;
 }
 
-void check_permissions(const std::string& xml, const std::string& path, const Subject& identity,
+void check_permissions(const std::string& xml, const std::string& path,
+                       const std::vector<std::string>& identity,
                        const std::string& identity_path, int64_t now_s, const std::string& fix) {
   tinyxml2::XMLDocument doc;
   if (doc.Parse(xml.c_str(), xml.size()) != tinyxml2::XML_SUCCESS) {
@@ -224,7 +268,7 @@ void check_permissions(const std::string& xml, const std::string& path, const Su
        grant = grant->NextSiblingElement("grant")) {
     const char* subject = child_text(grant, "subject_name");
     const std::string text = subject != nullptr ? trim(subject) : std::string();
-    if (parse_subject(text) != identity) {
+    if (!grant_names(text, identity)) {
       granted += (granted.empty() ? "'" : ", '") + text + "'";
       continue;
     }
@@ -234,13 +278,14 @@ void check_permissions(const std::string& xml, const std::string& path, const Su
     if (!parse_date_time(child_text(validity, "not_before"), not_before) ||
         !parse_date_time(child_text(validity, "not_after"), not_after)) {
       throw DeployError(path, 0, "the grant for '" + text + "' has no valid <validity> "
-                                 "(not_before, not_after as YYYY-MM-DDTHH:MM:SS)");
+                                 "(not_before, not_after as YYYY-MM-DDTHH:MM:SS[Z|+HH:MM])");
     }
-    if (now_s < not_before) {
+    // Cyclone: valid strictly between the two.
+    if (now_s <= not_before) {
       throw DeployError(path, 0, "the grant for '" + text + "' is not valid before " +
                                    utc_text(not_before) + " (is this machine's clock right?)");
     }
-    if (now_s > not_after) {
+    if (now_s >= not_after) {
       throw DeployError(path, 0, "the grant for '" + text + "' expired on " +
                                    utc_text(not_after) + "; renew it with " + fix);
     }
@@ -258,8 +303,8 @@ core::SecurityFiles security_files(const std::string& dir, const std::string& na
   const std::filesystem::path d(dir);
   const std::filesystem::path own = d / name;
   core::SecurityFiles f;
-  f.identity_ca = (d / "ca.pem").string();
-  f.permissions_ca = f.identity_ca;
+  f.identity_ca = (d / "identity_ca.pem").string();
+  f.permissions_ca = (d / "permissions_ca.pem").string();
   f.governance = (d / "governance.p7s").string();
   f.identity_certificate = (own / "identity.pem").string();
   f.private_key = (own / "key.pem").string();
@@ -277,12 +322,7 @@ void check_security_files(const core::SecurityFiles& files, const std::string& d
   }
   const Cert identity_ca = read_cert(files.identity_ca, fix_all);
   check_validity(identity_ca.get(), files.identity_ca, now_s, fix_all);
-  const Cert permissions_ca = files.permissions_ca == files.identity_ca
-                                ? Cert(X509_dup(identity_ca.get()))
-                                : read_cert(files.permissions_ca, fix_all);
-  if (!permissions_ca) {
-    throw DeployError(files.permissions_ca, 0, "cannot be read: out of memory");
-  }
+  const Cert permissions_ca = read_cert(files.permissions_ca, fix_all);
   check_validity(permissions_ca.get(), files.permissions_ca, now_s, fix_all);
 
   const Cert identity = read_cert(files.identity_certificate, fix);
@@ -294,9 +334,11 @@ void check_security_files(const core::SecurityFiles& files, const std::string& d
   check_validity(identity.get(), files.identity_certificate, now_s, fix);
   {
     const Bio bio = open_file(files.private_key, fix);
-    const Key key(PEM_read_bio_PrivateKey(bio.get(), nullptr, nullptr, nullptr));
+    // No passphrase: without this callback OpenSSL would prompt on the terminal and wait.
+    const auto no_passphrase = [](char*, int, int, void*) { return 0; };
+    const Key key(PEM_read_bio_PrivateKey(bio.get(), nullptr, no_passphrase, nullptr));
     if (!key) {
-      throw DeployError(files.private_key, 0, "not an unencrypted PEM private key" +
+      throw DeployError(files.private_key, 0, "not a PEM private key without passphrase" +
                                                 openssl_reason() + "; make it with " + fix);
     }
     if (X509_check_private_key(identity.get(), key.get()) != 1) {

@@ -1,6 +1,7 @@
 // Copyright 2026 airpath developers. Apache-2.0.
 #include "airpath_core/entity.hpp"
 
+#include <cstdio>
 #include <cstdlib>
 #include <memory>
 
@@ -10,6 +11,45 @@ std::string retcode_text(dds_return_t rc) { return dds_strretcode(rc < 0 ? -rc :
 
 DdsError::DdsError(const char* call, dds_return_t rc)
 : ComponentError(std::string(call) + " failed: " + retcode_text(rc)), code_(rc) {}
+
+CycloneLogCapture::CycloneLogCapture() { dds_set_log_sink(&CycloneLogCapture::collect, this); }
+
+CycloneLogCapture::~CycloneLogCapture() {
+  dds_set_log_sink(nullptr, nullptr);  // synchronous: no thread calls collect() after this
+  if (!printed_.empty()) {
+    std::fputs(printed_.c_str(), stderr);
+  }
+}
+
+void CycloneLogCapture::collect(void* self, const dds_log_data_t* data) {
+  auto* capture = static_cast<CycloneLogCapture*>(self);
+  // 'message' follows Cyclone's header (time stamp, domain, thread) of 'hdrsize' characters,
+  // which Cyclone's default sink prints too.
+  const std::string whole(data->message - data->hdrsize, data->hdrsize + data->size);
+  std::string message(data->message, data->size);
+  for (auto& c : message) {
+    c = c == '\n' ? ' ' : c;
+  }
+  while (!message.empty() && message.back() == ' ') {
+    message.pop_back();
+  }
+  std::lock_guard lock(capture->mutex_);
+  capture->printed_ += whole;
+  if (!message.empty()) {
+    capture->text_ += (capture->text_.empty() ? "" : "; ") + message;
+  }
+}
+
+std::string CycloneLogCapture::text() const {
+  std::lock_guard lock(mutex_);
+  return text_;
+}
+
+void CycloneLogCapture::discard() {
+  std::lock_guard lock(mutex_);
+  text_.clear();
+  printed_.clear();
+}
 
 Participant::Participant(dds_domainid_t domain_id)
 : entity_(dds_create_participant(domain_id, nullptr, nullptr), "dds_create_participant") {}
@@ -43,13 +83,16 @@ Participant::Participant(dds_domainid_t domain_id, const SecurityFiles* security
   for (const auto& [name, value] : properties) {
     dds_qset_prop(qos.get(), name, value.c_str());
   }
+  CycloneLogCapture log;
   const dds_entity_t handle = dds_create_participant(domain_id, qos.get(), nullptr);
   if (handle < 0) {
-    // Cyclone has printed the plugin's reason (which check, often which file) on stderr.
-    throw SecurityError("DDS Security refused the participant (" + retcode_text(handle) +
-                        ") with identity " + security->identity_certificate +
-                        " and permissions " + security->permissions +
-                        "; Cyclone's message above says why");
+    // The plugins' reason (which check, sometimes which file) is only in Cyclone's log.
+    const std::string reason = log.text();
+    log.discard();
+    throw SecurityError("DDS Security refused the participant of identity " +
+                        security->identity_certificate + " (permissions " +
+                        security->permissions + "): " +
+                        (reason.empty() ? retcode_text(handle) : reason));
   }
   entity_ = Entity(handle, "dds_create_participant");
 }

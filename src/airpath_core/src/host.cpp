@@ -146,6 +146,12 @@ int Host::run(double duration_s) {
   if (stop_requested_.load()) {
     exec.stop();
   }
+  // With DDS Security, Cyclone logs a refused topic or endpoint itself before returning: hold
+  // its log while the components create theirs, so a refusal is one line (ours).
+  std::optional<CycloneLogCapture> startup_log;
+  if (spec_.security) {
+    startup_log.emplace();
+  }
   try {
     for (size_t i = 0; i < spec_.instances.size(); ++i) {
       const InstanceSpec& inst = spec_.instances[i];
@@ -159,8 +165,13 @@ int Host::run(double duration_s) {
       } catch (const ConfigError& e) {
         throw at_instance(inst, e);
       } catch (const SecurityError& e) {
+        if (startup_log) {
+          startup_log->discard();  // Cyclone's own line about it would only repeat this one
+        }
         throw at_instance(inst, ConfigError(std::string(e.what()) + " (granted by " +
-                                            spec_.security->permissions + ")"));
+                                            (spec_.security ? spec_.security->permissions
+                                                            : "the Cyclone configuration") +
+                                            ")"));
       }
       Component* c = r.component.get();
       exec.set_error_handler(strand, [this, c, &exec, &strand, name = inst.name, log,
@@ -181,6 +192,7 @@ int Host::run(double duration_s) {
     for (auto& r : running) {
       r.context->check_all_used();
     }
+    startup_log.reset();
     if (duration_s > 0.0) {
       Strand& host_strand = exec.create_strand("host");
       const auto ns = std::max<int64_t>(1, static_cast<int64_t>(std::llround(duration_s * 1e9)));

@@ -384,8 +384,11 @@ struct KobukiDriver::Impl {
     }
     write(tx);
     ++commands_accepted;
-    if (std::find(cmd_writers.begin(), cmd_writers.end(), info.publication_handle) ==
-        cmd_writers.end()) {
+    // Bounded: after a few restarts nothing new is learnt from remembering more writers.
+    constexpr size_t kMaxWriters = 16;
+    if (cmd_writers.size() < kMaxWriters &&
+        std::find(cmd_writers.begin(), cmd_writers.end(), info.publication_handle) ==
+          cmd_writers.end()) {
       cmd_writers.push_back(info.publication_handle);
       if (cmd_writers.size() > 1) {
         ctx->log().warn("control/cmd_vel: commands from another writer ({} so far): a restarted "

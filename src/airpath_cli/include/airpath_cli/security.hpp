@@ -12,7 +12,7 @@
 namespace airpath::cli {
 
 /// The files of identity 'name' in the secure folder 'dir' (tools/make_certs):
-/// DIR/ca.pem (identity and permissions CA), DIR/governance.p7s, DIR/NAME/identity.pem,
+/// DIR/identity_ca.pem, DIR/permissions_ca.pem, DIR/governance.p7s, DIR/NAME/identity.pem,
 /// DIR/NAME/key.pem and DIR/NAME/permissions.p7s.
 core::SecurityFiles security_files(const std::string& dir, const std::string& name);
 

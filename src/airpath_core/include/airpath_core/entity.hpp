@@ -4,6 +4,7 @@
 
 #include <dds/dds.h>
 
+#include <mutex>
 #include <string>
 #include <utility>
 
@@ -57,6 +58,29 @@ struct SecurityFiles {
   std::string permissions_ca;        ///< CA certificate that signed the two documents (PEM)
   std::string governance;            ///< signed governance document (S/MIME)
   std::string permissions;           ///< signed permissions of this identity (S/MIME)
+};
+
+/// Collects Cyclone's log messages (fatal, error, warning, info) instead of letting Cyclone print
+/// them, from construction to destruction; then prints what it collected to stderr unless
+/// discard() was called. DDS Security's plugins say why they refuse something only in that log:
+/// the host turns the reason into its own one-line error. Cyclone's log sink is process-wide:
+/// only one capture may exist at a time.
+class CycloneLogCapture {
+ public:
+  CycloneLogCapture();
+  CycloneLogCapture(const CycloneLogCapture&) = delete;
+  CycloneLogCapture& operator=(const CycloneLogCapture&) = delete;
+  ~CycloneLogCapture();
+  /// The messages so far on one line ("; " between messages and their lines).
+  std::string text() const;
+  /// Forgets the messages: nothing is printed at the end.
+  void discard();
+
+ private:
+  static void collect(void* self, const dds_log_data_t* data);
+  mutable std::mutex mutex_;  ///< Cyclone's threads may log concurrently
+  std::string text_;
+  std::string printed_;       ///< the messages as Cyclone would have printed them
 };
 
 /// A domain participant.
