@@ -107,7 +107,10 @@ Pose2 MotionPredictor::run(const Pose2& pose, int64_t from_ns, int64_t to_ns_end
   Twist ground = limited;
   Pose2 p = pose;
   const int64_t step_ns = std::max<int64_t>(1000, to_ns(model_.step_s));
-  const int64_t rest_after_ns = zero_from_ns + latency_ns;
+  // zero_from_ns is INT64_MAX for "never" (UBSan found the overflow): saturate.
+  const int64_t rest_after_ns =
+    zero_from_ns > std::numeric_limits<int64_t>::max() - latency_ns ? zero_from_ns
+                                                                     : zero_from_ns + latency_ns;
   const int64_t cap_ns = std::max(from_ns, to_ns_end) + to_ns(5.0);
   for (;;) {
     if (!to_rest && t >= to_ns_end) {

@@ -684,6 +684,9 @@ class ByteWriter {
   void put(const Vec3f& v) { put_bytes(v.data(), 12); }
   void put(const Quatf& q) { put_bytes(q.data(), 16); }
   void put_bytes(const void* p, size_t n) {
+    if (n == 0) {
+      return;  // an empty string_view's data() may be null, which memcpy must not get (UBSan)
+    }
     const size_t at = out_.size();
     out_.resize(at + n);
     std::memcpy(out_.data() + at, p, n);
