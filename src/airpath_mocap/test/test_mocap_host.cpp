@@ -264,9 +264,20 @@ void restart_with_another_version(const char* transport, int salt, const std::st
   }
   ASSERT_GT(before.size(), 60u);
   ASSERT_GT(after.size(), 60u);
+  // Nothing of the old server's session survives: its name never comes back. Frames that beat
+  // the new server's model definitions carry the default name (seen under ASan's slower
+  // timing); from the first one with the new name on, every one has it.
+  bool named = false;
   for (const auto& g : after) {
-    EXPECT_EQ(g.name, "kobuki_v3");  // from the new server's model definitions
+    EXPECT_NE(g.name, "kobuki");
+    named = named || g.name == "kobuki_v3";
+    if (named) {
+      EXPECT_EQ(g.name, "kobuki_v3");
+    } else {
+      EXPECT_EQ(g.name, "rigid_body_1");
+    }
   }
+  EXPECT_EQ(after.back().name, "kobuki_v3");  // from the new server's model definitions
   const double up_to_body_ms = 1e-6 * static_cast<double>(after.front().arrival_ns - up_ns);
   const double outage_ms =
       1e-6 * static_cast<double>(after.front().arrival_ns - before.back().arrival_ns);
