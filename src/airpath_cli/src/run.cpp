@@ -12,6 +12,7 @@
 #include <chrono>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
 #include <filesystem>
 #include <iostream>
 #include <map>
@@ -269,10 +270,7 @@ std::optional<core::SecurityFiles> secured(const std::string& dir, const DeployP
     return std::nullopt;
   }
   core::SecurityFiles files = security_files(dir, process.spec.name);
-  check_security_files(files, dir, process.spec.name,
-                       std::chrono::duration_cast<std::chrono::seconds>(
-                         std::chrono::system_clock::now().time_since_epoch())
-                         .count());
+  check_security_files(files, dir, process.spec.name, std::time(nullptr));
   return files;
 }
 

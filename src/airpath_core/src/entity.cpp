@@ -51,8 +51,7 @@ void CycloneLogCapture::discard() {
   printed_.clear();
 }
 
-Participant::Participant(dds_domainid_t domain_id)
-: entity_(dds_create_participant(domain_id, nullptr, nullptr), "dds_create_participant") {}
+Participant::Participant(dds_domainid_t domain_id) : Participant(domain_id, nullptr) {}
 
 Participant::Participant(dds_domainid_t domain_id, const SecurityFiles* security) {
   if (security == nullptr) {
