@@ -17,12 +17,20 @@
 #include <vector>
 
 #include "airpath_cli/subprocess.hpp"
+#include "airpath_core/testing.hpp"
 
 namespace airpath::system_tests {
 
 /// Bound of every command a test runs, s: long enough for a loaded machine, short enough that a
 /// hang fails the test instead of the CI job.
 inline constexpr double kCommandTimeout = 60.0;
+
+/// RMS bound of a simulated run, mm: tools/bench_tracking's target for the gentle path (1.0 mm),
+/// which the default controller beats by more than 10x there (0.06 mm). The whole pipeline
+/// measured 0.16 mm on the drawn S curve of deploy/sim.yaml (fused pose as feedback, ground truth
+/// as the actual path), so the bound keeps a margin of about 6x for a loaded machine. Under a
+/// sanitizer the instrumented follower reacts late (1.92 mm measured under ASan on 2 cores): 5 mm.
+inline constexpr double kRunRmsBoundMm = core::testing::kSanitized ? 5.0 : 1.0;
 
 /// A temporary folder and a DDS domain of its own for each test.
 class SystemTest : public ::testing::Test {

@@ -21,6 +21,7 @@
 using airpath::cli::CommandResult;
 using airpath::cli::Subprocess;
 using airpath::system_tests::count_of;
+using airpath::system_tests::kRunRmsBoundMm;
 using airpath::system_tests::line_with;
 using airpath::system_tests::log_time_ms;
 using airpath::system_tests::now_ms;
@@ -207,7 +208,7 @@ TEST_F(SystemTest, robot_process_killed_and_restarted_the_rest_keeps_running_and
               static_cast<long long>(*driving - restarted_ms), second.at("rms_mm").get<double>());
   EXPECT_LE(*back - restarted_ms, 5000);
   EXPECT_TRUE(second.at("finished").get<bool>()) << second.dump(2);
-  EXPECT_LT(second.at("rms_mm").get<double>(), 1.0) << second.dump(2);
+  EXPECT_LT(second.at("rms_mm").get<double>(), kRunRmsBoundMm) << second.dump(2);
 }
 
 TEST_F(SystemTest, motive_restarted_with_another_natnet_version_the_client_reconnects) {

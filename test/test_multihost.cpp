@@ -24,6 +24,7 @@
 using airpath::cli::CommandResult;
 using airpath::cli::Subprocess;
 using airpath::system_tests::count_of;
+using airpath::system_tests::kRunRmsBoundMm;
 using airpath::system_tests::ip;
 using airpath::system_tests::now_ms;
 using airpath::system_tests::SystemTest;
@@ -200,7 +201,7 @@ class MultiHost : public SystemTest {
                 report.at("rms_mm").get<double>(), report.at("max_mm").get<double>(),
                 report.at("duration_s").get<double>());
     EXPECT_TRUE(report.at("finished").get<bool>()) << report.dump(2);
-    EXPECT_LT(report.at("rms_mm").get<double>(), 1.0) << report.dump(2);
+    EXPECT_LT(report.at("rms_mm").get<double>(), kRunRmsBoundMm) << report.dump(2);
     // The robot drove: its driver received the commands across the link.
     EXPECT_NE(r.err.find("simulated Kobuki stopped after"), std::string::npos) << r.err;
   }
@@ -241,6 +242,7 @@ TEST_F(MultiHost, laptop_link_cut_mid_path_stops_the_robot_and_is_rediscovered_w
   ASSERT_TRUE(wait_for_log(laptop, "trajectory 1: FOLLOWING", 60.0)) << laptop.err();
   std::this_thread::sleep_for(std::chrono::seconds(3));
   const std::string link = "-n " + hosts_->ns(0) + " link set " + hosts_->ns(0);
+  const size_t robot_log_at_cut = robot.err().size();
   const int64_t cut_ms = now_ms();
   ASSERT_TRUE(ip(link + " down"));
   std::this_thread::sleep_for(std::chrono::seconds(12));
@@ -277,10 +279,15 @@ TEST_F(MultiHost, laptop_link_cut_mid_path_stops_the_robot_and_is_rediscovered_w
   EXPECT_EQ(m.exit_code, 0) << m.err;
 
   // The robot stopped on the driver's timeout, once, and stayed stopped until the link was
-  // back.
-  const auto zero = time_of(r.err, "no fresh control/cmd_vel for 0.2 s: commanded zero");
+  // back. Before the cut the command stream was steady; under a sanitizer the instrumented
+  // laptop may miss the 0.2 s timeout once while it starts the path (0.47 s measured under ASan).
+  const auto zero =
+    time_of(r.err, "no fresh control/cmd_vel for 0.2 s: commanded zero", robot_log_at_cut);
   ASSERT_TRUE(zero) << r.err;
-  EXPECT_EQ(count_of(r.err.substr(0, robot_log_before), "commanded zero ("), 1u) << r.err;
+  EXPECT_LE(count_of(r.err.substr(0, robot_log_at_cut), "commanded zero ("),
+            airpath::core::testing::kSanitized ? 1u : 0u) << r.err;
+  EXPECT_EQ(count_of(r.err.substr(robot_log_at_cut, robot_log_before - robot_log_at_cut),
+                     "commanded zero ("), 1u) << r.err;
   EXPECT_NE(l.err.find("trajectory 1: STOPPED (pose lost)"), std::string::npos) << l.err;
   ASSERT_TRUE(commands_back) << r.err;
   ASSERT_TRUE(pose_back) << l.err;
@@ -300,7 +307,7 @@ TEST_F(MultiHost, laptop_link_cut_mid_path_stops_the_robot_and_is_rediscovered_w
   std::printf("laptop link cut: the gesture after the restore: rms %.3f mm, max %.3f mm\n",
               second.at("rms_mm").get<double>(), second.at("max_mm").get<double>());
   EXPECT_TRUE(second.at("finished").get<bool>()) << second.dump(2);
-  EXPECT_LT(second.at("rms_mm").get<double>(), 1.0) << second.dump(2);
+  EXPECT_LT(second.at("rms_mm").get<double>(), kRunRmsBoundMm) << second.dump(2);
 }
 
 TEST_F(MultiHost, an_unreachable_or_unknown_peer_is_refused_with_one_line_before_anything_starts) {

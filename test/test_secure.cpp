@@ -21,6 +21,7 @@
 using airpath::cli::CommandResult;
 using airpath::cli::Subprocess;
 using airpath::system_tests::count_of;
+using airpath::system_tests::kRunRmsBoundMm;
 using airpath::system_tests::kCommandTimeout;
 using airpath::system_tests::line_with;
 using airpath::system_tests::SystemTest;
@@ -186,7 +187,7 @@ TEST_F(SystemTest, secured_run_completes_and_intruders_command_nothing) {
   std::printf("secured run with intruders: rms %.3f mm, max %.3f mm\n",
               report.at("rms_mm").get<double>(), report.at("max_mm").get<double>());
   EXPECT_TRUE(report.at("finished").get<bool>()) << report.dump(2);
-  EXPECT_LT(report.at("rms_mm").get<double>(), 1.0) << report.dump(2);
+  EXPECT_LT(report.at("rms_mm").get<double>(), kRunRmsBoundMm) << report.dump(2);
 }
 
 TEST_F(SystemTest, without_security_the_same_intruder_drives_the_robot) {

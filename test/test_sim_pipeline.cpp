@@ -16,18 +16,13 @@
 
 using airpath::cli::CommandResult;
 using airpath::cli::Subprocess;
+using airpath::system_tests::kRunRmsBoundMm;
 using airpath::system_tests::SystemTest;
 
 namespace {
 
 /// Bound of one simulated run, s: the robot drives ~3 m in ~15 s; a loaded machine is slower.
 constexpr double kRunTimeout = 180.0;
-
-/// RMS bound of a run, mm: tools/bench_tracking's target for the gentle path (1.0 mm), which the
-/// default controller beats by more than 10x there (0.06 mm). The whole pipeline measured 0.16 mm
-/// on the drawn S curve of deploy/sim.yaml (fused pose as feedback, ground truth as the actual
-/// path), so the bound keeps a margin of about 6x for a loaded machine.
-constexpr double kRmsBoundMm = 1.0;
 
 std::string deploy(const std::string& name) { return std::string(AIRPATH_DEPLOY_DIR) + "/" + name; }
 
@@ -49,7 +44,7 @@ void expect_finished_run(const CommandResult& r, const std::filesystem::path& ru
               report.at("duration_s").get<double>(),
               report.at("controller").get<std::string>().c_str());
   EXPECT_TRUE(report.at("finished").get<bool>()) << report.dump(2);
-  EXPECT_LT(report.at("rms_mm").get<double>(), kRmsBoundMm) << report.dump(2);
+  EXPECT_LT(report.at("rms_mm").get<double>(), kRunRmsBoundMm) << report.dump(2);
   EXPECT_GT(report.at("rms_mm").get<double>(), 0.0) << report.dump(2);  // a real measurement
   EXPECT_GT(report.at("path_length_m").get<double>(), 0.5) << report.dump(2);
   EXPECT_GT(report.at("duration_s").get<double>(), 1.0) << report.dump(2);

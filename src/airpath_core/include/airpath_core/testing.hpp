@@ -18,6 +18,25 @@
 /// product itself.
 namespace airpath::core::testing {
 
+/// Whether this binary is built with a sanitizer (tools/test --sanitize; gcc defines
+/// __SANITIZE_ADDRESS__ and __SANITIZE_THREAD__, clang answers __has_feature). Instrumented code
+/// runs several times slower (ASan about 2x, TSan 5-15x: the clang and gcc sanitizer manuals), and
+/// on 2 cores the processes of a system test then miss real-time deadlines the product meets. A
+/// test that asserts a real-time number (tracking accuracy, every frame at 360 Hz, a steady
+/// command stream) widens that one bound when kSanitized; the normal suite holds the product's
+/// numbers, the sanitizer suites hold memory, undefined-behaviour and race freedom.
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+inline constexpr bool kSanitized = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
+inline constexpr bool kSanitized = true;
+#else
+inline constexpr bool kSanitized = false;
+#endif
+#else
+inline constexpr bool kSanitized = false;
+#endif
+
 /// A DDS domain for one test binary, 30..179 by process id, clear of the deploys' 42..46 only by
 /// chance: each binary's tests run one at a time (ctest without -j).
 inline dds_domainid_t test_domain() { return static_cast<dds_domainid_t>(30 + getpid() % 150); }
