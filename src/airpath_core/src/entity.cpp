@@ -46,6 +46,8 @@ std::string CycloneLogCapture::text() const {
 }
 
 void CycloneLogCapture::discard() {
+  // From here on Cyclone's messages go nowhere (synchronous, like in the destructor).
+  dds_set_log_sink([](void*, const dds_log_data_t*) {}, nullptr);
   std::lock_guard lock(mutex_);
   text_.clear();
   printed_.clear();

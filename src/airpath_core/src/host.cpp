@@ -104,6 +104,11 @@ int Host::run(double duration_s) {
   }
   auto log = make_logger(spec_.name.empty() ? "host" : spec_.name);
   SignalThread signals(*this);
+  // Deleting a secured participant right after a refusal can still make Cyclone log: its own
+  // discovery message, looped back once the participant is gone, reads as a remote participant
+  // nobody allows ("dq.builtin: Remote secure participant ... not allowed", seen under ASan).
+  // Held from the refusal until the participant is deleted, so the refusal is one line (ours).
+  std::optional<CycloneLogCapture> refusal_log;
   // A refused identity or document is bad input, like a bad parameter.
   std::optional<Participant> secured;
   try {
@@ -211,6 +216,11 @@ int Host::run(double duration_s) {
     log->info("running {} component(s) on domain {} with {} thread(s), clock x{}", running.size(),
               participant.domain_id(), exec.threads(), clock.rate());
   } catch (const ConfigError&) {
+    if (spec_.security) {
+      startup_log.reset();  // one capture at a time
+      refusal_log.emplace();
+      refusal_log->discard();
+    }
     teardown();
     throw;
   } catch (const std::exception& e) {

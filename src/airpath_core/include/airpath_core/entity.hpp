@@ -73,7 +73,8 @@ class CycloneLogCapture {
   ~CycloneLogCapture();
   /// The messages so far on one line ("; " between messages and their lines).
   std::string text() const;
-  /// Forgets the messages: nothing is printed at the end.
+  /// Forgets the messages so far and drops those that follow: text() stays empty and nothing is
+  /// printed at the end.
   void discard();
 
  private:
