@@ -31,6 +31,24 @@ using airpath::system_tests::wait_for_log;
 
 namespace {
 
+/// The first line with 'needle' (a fault's first log line) while trajectory 1 is followed: after
+/// the follower's FOLLOWING and before its next state (stopped, finished). Empty if the fault did
+/// not come mid-path: then the run says nothing about a fault mid-path. Under a sanitizer the
+/// same warnings also come at start-up (a mocap stream late by over a second under TSan).
+std::string line_during_the_path(const std::string& log, const std::string& needle) {
+  const std::string state = "[path_follower] trajectory 1: ";
+  const auto following_at = log.find(state + "FOLLOWING");
+  if (following_at == std::string::npos) {
+    return {};
+  }
+  const auto at = log.find(needle, following_at);
+  const auto next_at = log.find(state, following_at + 1);
+  if (at == std::string::npos || (next_at != std::string::npos && next_at < at)) {
+    return {};
+  }
+  return line_with(log, needle, at);
+}
+
 /// The report.json of a run folder.
 nlohmann::json report_in(const std::filesystem::path& run_dir) {
   std::ifstream in(run_dir / "report.json");
@@ -52,6 +70,7 @@ TEST_F(SystemTest, laptop_killed_mid_path_the_robot_gets_zero_within_the_command
   // the fault is injected).
   ASSERT_TRUE(wait_for_log(laptop, "trajectory 1: FOLLOWING", 60.0)) << laptop.err();
   std::this_thread::sleep_for(std::chrono::seconds(3));
+  const size_t robot_log_at_kill = robot.err().size();
   const int64_t killed_ms = now_ms();
   laptop.signal(SIGKILL);
   std::this_thread::sleep_for(std::chrono::seconds(2));
@@ -61,7 +80,8 @@ TEST_F(SystemTest, laptop_killed_mid_path_the_robot_gets_zero_within_the_command
   (void)mocap.wait(30.0);
   (void)laptop.wait(5.0);
   EXPECT_EQ(r.exit_code, 0) << r.err;
-  const std::string zero = line_with(r.err, "no fresh control/cmd_vel for 0.2 s: commanded zero");
+  const std::string zero =
+    line_with(r.err, "no fresh control/cmd_vel for 0.2 s: commanded zero", robot_log_at_kill);
   ASSERT_FALSE(zero.empty()) << r.err;
   const int64_t after_ms = *log_time_ms(zero) - killed_ms;
   std::printf("laptop SIGKILL -> the driver commanded zero %lld ms later (timeout 200 ms, "
@@ -70,8 +90,12 @@ TEST_F(SystemTest, laptop_killed_mid_path_the_robot_gets_zero_within_the_command
   // the driver sends with each 20 ms feedback packet: 180-220 ms, plus log and scheduling.
   EXPECT_GE(after_ms, 150);
   EXPECT_LE(after_ms, 250);
-  // And it stays stopped: one timeout, nothing commanded after it.
-  EXPECT_EQ(count_of(r.err, "commanded zero ("), 1u) << r.err;
+  // And it stays stopped: one timeout, nothing commanded after it. Before the kill the command
+  // stream was steady; under a sanitizer the instrumented laptop may miss the timeout once while
+  // it starts (as in test_multihost).
+  EXPECT_LE(count_of(r.err.substr(0, robot_log_at_kill), "commanded zero ("),
+            airpath::core::testing::kSanitized ? 1u : 0u) << r.err;
+  EXPECT_EQ(count_of(r.err.substr(robot_log_at_kill), "commanded zero ("), 1u) << r.err;
 }
 
 TEST_F(SystemTest, mocap_out_for_half_a_second_mid_path_the_robot_stays_within_10_mm) {
@@ -84,7 +108,8 @@ TEST_F(SystemTest, mocap_out_for_half_a_second_mid_path_the_robot_stays_within_1
          "sim_motive.tracking_loss_rate_hz=0", "--record", run_dir.string(), "--duration", "150"},
         180.0);
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(r.err.find("no mocap of rigid body 1 for 0.1 s"), std::string::npos) << r.err;
+  const std::string lost = line_during_the_path(r.err, "no mocap of rigid body 1 for 0.1 s");
+  ASSERT_FALSE(lost.empty()) << r.err;
   std::ifstream in(run_dir / "report.json");
   const nlohmann::json report = nlohmann::json::parse(in);
   std::printf("0.5 s mocap dropout mid-path: rms %.3f mm, max %.3f mm\n",
@@ -106,7 +131,7 @@ TEST_F(SystemTest, mocap_out_for_two_seconds_the_robot_stops_in_a_controlled_way
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::string stop = line_with(r.err, "trajectory 1: IDLE, dead reckoning");
   ASSERT_FALSE(stop.empty()) << r.err;
-  const std::string lost = line_with(r.err, "no mocap of rigid body 1 for 0.1 s");
+  const std::string lost = line_during_the_path(r.err, "no mocap of rigid body 1 for 0.1 s");
   ASSERT_FALSE(lost.empty()) << r.err;
   // FOLLOWING again after the stop: the path went on when mocap came back.
   const auto resumed = r.err.find("trajectory 1: FOLLOWING", r.err.find(stop));
@@ -131,7 +156,7 @@ TEST_F(SystemTest, serial_unplugged_mid_path_the_driver_reconnects_within_2_s) {
          run_dir.string(), "--duration", "150"},
         180.0);
   EXPECT_EQ(r.exit_code, 0) << r.err;
-  const std::string unplugged = line_with(r.err, "unplugging the simulated Kobuki");
+  const std::string unplugged = line_during_the_path(r.err, "unplugging the simulated Kobuki");
   ASSERT_FALSE(unplugged.empty()) << r.err;
   // The second "simulated Kobuki on" is the new pty, the second "receiving feedback" the driver
   // back on it.

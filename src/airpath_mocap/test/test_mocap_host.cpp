@@ -17,6 +17,7 @@
 #include <sstream>
 #include <thread>
 
+#include "airpath_core/testing.hpp"
 #include "system_world.hpp"
 
 namespace mocap = airpath::mocap;
@@ -106,7 +107,11 @@ void stream_and_check(const Case& c) {
     frames.insert(r.frame);
   }
   EXPECT_EQ(frames.size(), robot.size()) << "duplicated frames";
-  EXPECT_EQ(*frames.rbegin() - *frames.begin() + 1, frames.size()) << "missing frames";
+  // Under a sanitizer the instrumented receive thread falls behind 360 Hz now and then and a
+  // datagram is lost (TSan: 1 of 905 measured): at most 1 in 200 there.
+  const uint64_t allowed_missing = core::testing::kSanitized ? robot.size() / 200 : 0;
+  EXPECT_LE(*frames.rbegin() - *frames.begin() + 1 - frames.size(), allowed_missing)
+    << "missing frames";
   // Rate received = rate sent: frames over the span of their exposure stamps.
   const auto [lo, hi] =
       std::minmax_element(robot.begin(), robot.end(),
@@ -131,15 +136,16 @@ void stream_and_check(const Case& c) {
   }
   // 5 mm at 0.3 m/s allows 16 ms of stamp error: a descheduled receive thread on this busy
   // machine, not a frame error (a wrong axis would be metres off). The stamp arithmetic itself
-  // is checked exactly in test_client_core.
+  // is checked exactly in test_client_core. Under a sanitizer the receive thread is late more
+  // (TSan: 6.8 mm, 0.0068 rad measured): 15 mm, 50 ms.
   std::printf("worst pose error %.2f mm, %.4f rad\n", 1e3 * worst_m, worst_rad);
-  EXPECT_LT(worst_m, 0.005);
-  EXPECT_LT(worst_rad, 0.01);
+  EXPECT_LT(worst_m, core::testing::kSanitized ? 0.015 : 0.005);
+  EXPECT_LT(worst_rad, core::testing::kSanitized ? 0.03 : 0.01);
 
   // The client's own counters agree: nothing missing, nothing rejected.
   const auto& d = diag["natnet_client"];
   EXPECT_EQ(d.at("state"), "streaming");
-  EXPECT_EQ(d.at("frames_missing"), "0");
+  EXPECT_LE(std::stoull(d.at("frames_missing")), allowed_missing);
   EXPECT_EQ(d.at("decode_errors"), "0");
   EXPECT_EQ(d.at("natnet_version").substr(0, 3), c.version);
   EXPECT_EQ(diag["sim_motive"].at("send_failures"), "0");
