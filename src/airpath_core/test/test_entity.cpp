@@ -2,12 +2,12 @@
 // CycloneLogCapture: Cyclone's log is held, not printed, while a capture exists; discard() drops
 // what came and what comes, so a refusal can be reported as one line of ours.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <optional>
 #include <string>
 
 #include "airpath_core/entity.hpp"
+#include "airpath_core/testing.hpp"
 
 namespace core = airpath::core;
 
@@ -16,11 +16,9 @@ namespace {
 // Cyclone refuses this configuration and says why in its log (an error per unknown element).
 constexpr const char* kBadConfig = "<CycloneDDS><Domain><NoSuchElement/></Domain></CycloneDDS>";
 
-dds_domainid_t test_domain() { return static_cast<dds_domainid_t>(100 + getpid() % 100); }
-
 // Asks Cyclone for a domain it refuses; returns whether it refused.
 bool provoke_cyclone_log() {
-  const dds_entity_t domain = dds_create_domain(test_domain(), kBadConfig);
+  const dds_entity_t domain = dds_create_domain(core::testing::test_domain(), kBadConfig);
   if (domain >= 0) {
     (void)dds_delete(domain);
   }
