@@ -99,12 +99,14 @@ TEST_F(SystemTest, laptop_killed_mid_path_the_robot_gets_zero_within_the_command
 }
 
 TEST_F(SystemTest, mocap_out_for_half_a_second_mid_path_the_robot_stays_within_10_mm) {
-  // Simulated Motive sends nothing for 0.5 s, 9 s after start (the robot is mid-path); pose
-  // fusion bridges with odometry. No random tracking losses, so the dropout is the only gap.
+  // Simulated Motive sends nothing for 0.5 s, 3.5 s after the robot first moves (mid-path,
+  // however long start-up took: 6 s here, up to 26 s under TSan); pose fusion bridges with
+  // odometry. No random tracking losses, so the dropout is the only gap.
   const auto run_dir = dir_ / "dropout";
   const CommandResult r =
     run({"--domain", domain(), "run", std::string(AIRPATH_DEPLOY_DIR) + "/sim.yaml", "--set",
-         "sim_motive.dropout_s=0.5", "--set", "sim_motive.dropout_start_s=9", "--set",
+         "sim_motive.dropout_s=0.5", "--set", "sim_motive.dropout_start_s=3.5", "--set",
+         "sim_motive.dropout_from=motion", "--set",
          "sim_motive.tracking_loss_rate_hz=0", "--record", run_dir.string(), "--duration", "150"},
         180.0);
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -125,7 +127,8 @@ TEST_F(SystemTest, mocap_out_for_two_seconds_the_robot_stops_in_a_controlled_way
   const auto run_dir = dir_ / "outage";
   const CommandResult r =
     run({"--domain", domain(), "run", std::string(AIRPATH_DEPLOY_DIR) + "/sim.yaml", "--set",
-         "sim_motive.dropout_s=2", "--set", "sim_motive.dropout_start_s=9", "--set",
+         "sim_motive.dropout_s=2", "--set", "sim_motive.dropout_start_s=3.5", "--set",
+         "sim_motive.dropout_from=motion", "--set",
          "sim_motive.tracking_loss_rate_hz=0", "--record", run_dir.string(), "--duration", "150"},
         180.0);
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -147,25 +150,24 @@ TEST_F(SystemTest, mocap_out_for_two_seconds_the_robot_stops_in_a_controlled_way
 }
 
 TEST_F(SystemTest, serial_unplugged_mid_path_the_driver_reconnects_within_2_s) {
-  // The simulated Kobuki closes its pty 9 s after start and opens a new one 1 s later (the USB
-  // cable pulled and plugged back): the driver must find it again by itself.
+  // The simulated Kobuki closes its pty 3.5 s after the robot first moves and opens a new one
+  // 1 s later (the USB cable pulled and plugged back): the driver must find it again by itself.
   const auto run_dir = dir_ / "unplug";
   const CommandResult r =
     run({"--domain", domain(), "run", std::string(AIRPATH_DEPLOY_DIR) + "/sim.yaml", "--set",
-         "sim_kobuki.unplug_at_s=9", "--set", "sim_kobuki.unplug_for_s=1", "--record",
+         "sim_kobuki.unplug_at_s=3.5", "--set", "sim_kobuki.unplug_from=motion", "--set",
+         "sim_kobuki.unplug_for_s=1", "--record",
          run_dir.string(), "--duration", "150"},
         180.0);
   EXPECT_EQ(r.exit_code, 0) << r.err;
   const std::string unplugged = line_during_the_path(r.err, "unplugging the simulated Kobuki");
   ASSERT_FALSE(unplugged.empty()) << r.err;
-  // The second "simulated Kobuki on" is the new pty, the second "receiving feedback" the driver
-  // back on it.
-  const auto second = [&](const std::string& needle) {
-    const auto first = r.err.find(needle);
-    return first == std::string::npos ? std::string() : line_with(r.err, needle, first + 1);
-  };
-  const std::string replugged = second("simulated Kobuki on ");
-  const std::string back = second("receiving feedback from the Kobuki");
+  // The first "simulated Kobuki on" after the unplug is the new pty, the first "receiving
+  // feedback" after that the driver back on it (under a sanitizer a slow start-up may have
+  // said "receiving feedback" twice before the unplug).
+  const size_t replugged_at = r.err.find("simulated Kobuki on ", r.err.find(unplugged));
+  const std::string replugged = line_with(r.err, "simulated Kobuki on ", replugged_at);
+  const std::string back = line_with(r.err, "receiving feedback from the Kobuki", replugged_at);
   ASSERT_FALSE(replugged.empty()) << r.err;
   ASSERT_FALSE(back.empty()) << r.err;
   const int64_t reconnect_ms = *log_time_ms(back) - *log_time_ms(replugged);

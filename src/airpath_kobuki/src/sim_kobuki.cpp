@@ -1,7 +1,9 @@
 // Copyright 2026 airpath developers. Apache-2.0.
 #include "airpath_kobuki/sim_kobuki.hpp"
 
+#include <cmath>
 #include <filesystem>
+#include <optional>
 
 #include "airpath_core/error.hpp"
 #include "airpath_kobuki/serial_port.hpp"
@@ -29,6 +31,8 @@ void SimKobuki::Config::validate() const {
   AIRPATH_CONFIG_CHECK(unique_id.size() == 3, "unique_id must be a list of three numbers");
   AIRPATH_CONFIG_CHECK(unplug_at_s >= 0.0 && unplug_for_s > 0.0,
                        "need unplug_at_s >= 0 (0: never) and unplug_for_s > 0");
+  AIRPATH_CONFIG_CHECK(unplug_from == "start" || unplug_from == "motion",
+                       "unplug_from must be 'start' or 'motion', got '" + unplug_from + "'");
 }
 
 struct SimKobuki::Impl {
@@ -47,6 +51,7 @@ struct SimKobuki::Impl {
   std::unique_ptr<core::Timer> diag_timer;
 
   int64_t active_ns = 0;
+  std::optional<int64_t> first_motion_ns;  // the first tick with the robot moving
   int64_t unplugged_ns = 0;
   bool unplugged = false;
   bool unplug_done = false;
@@ -91,8 +96,14 @@ struct SimKobuki::Impl {
 
   void tick() {
     const int64_t t = now();
-    if (config.unplug_at_s > 0.0 && !unplug_done && !unplugged &&
-        static_cast<double>(t - active_ns) * 1e-9 >= config.unplug_at_s) {
+    const SimTruth& truth = core->truth();
+    if (!first_motion_ns && (std::abs(truth.v_m_s) > 1e-3 || std::abs(truth.w_rad_s) > 1e-3)) {
+      first_motion_ns = t;
+    }
+    const std::optional<int64_t> unplug_origin =
+        config.unplug_from == "motion" ? first_motion_ns : std::optional<int64_t>(active_ns);
+    if (config.unplug_at_s > 0.0 && !unplug_done && !unplugged && unplug_origin &&
+        static_cast<double>(t - *unplug_origin) * 1e-9 >= config.unplug_at_s) {
       ctx->log().warn("unplugging the simulated Kobuki for {} s", config.unplug_for_s);
       close_pty();
       unplugged = true;
@@ -234,6 +245,7 @@ void SimKobuki::configure(core::Context& ctx) {
 
 void SimKobuki::activate() {
   impl_->active_ns = impl_->now();
+  impl_->first_motion_ns.reset();
   impl_->core->advance(impl_->active_ns);
 }
 

@@ -176,6 +176,30 @@ TEST(DriverSim, driver_reconnects_after_the_pty_closes_and_reopens) {
   EXPECT_EQ(host.stop(), 0);
 }
 
+// With unplug_from motion the cable is pulled 0.5 s after the robot first moves, however long
+// it stood before (for fault tests whose start-up time varies): not while it stands.
+TEST(DriverSim, unplug_from_motion_waits_for_the_robot_to_move) {
+  const std::string link = link_path("kobuki_replug_motion");
+  BusProbe bus(test_domain());
+  HostThread host(spec_of("{pty_link: " + link + ", unplug_at_s: 0.5, unplug_from: motion, "
+                          "unplug_for_s: 0.5}",
+                          "{device: " + link + ", retry_initial_s: 0.1, retry_max_s: 0.4, "
+                          "state_period_s: 0.5}"));
+  ASSERT_TRUE(bus.wait_until([&] { return connected(bus); }, 10.0));
+  // 2 s standing (100 feedback packets at 50 Hz): still the first pty.
+  ASSERT_TRUE(bus.wait_until([&] { return bus.value("sim_kobuki", "packets_sent") >= 100.0; },
+                             10.0));
+  bus.locked([&] {
+    EXPECT_EQ(bus.value("sim_kobuki", "ptys_opened"), 1.0);
+    EXPECT_TRUE(bus.states().back().connected);
+  });
+  command_for(bus, 0.1, 0.0, 1.0);
+  bus.command(0.0, 0.0);
+  ASSERT_TRUE(bus.wait_until([&] { return bus.value("sim_kobuki", "ptys_opened") == 2.0; }, 5.0));
+  EXPECT_TRUE(bus.wait_until([&] { return connected(bus); }, 5.0));
+  EXPECT_EQ(host.stop(), 0);
+}
+
 // No device: the driver runs, reports disconnected with the reason, retries with back-off
 // (a handful of attempts, not a busy loop), and connects once the device appears.
 TEST(DriverSim, missing_device_is_reported_and_retried_with_back_off) {

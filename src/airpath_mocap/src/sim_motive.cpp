@@ -52,6 +52,8 @@ void SimMotive::Config::validate() const {
   AIRPATH_CONFIG_CHECK(tracking_loss_rate_hz >= 0 && tracking_loss_s >= 0 && dropout_s >= 0 &&
                            dropout_start_s >= 0 && dropout_every_s >= 0,
                        "fault rates and durations must be >= 0");
+  AIRPATH_CONFIG_CHECK(dropout_from == "start" || dropout_from == "motion",
+                       "dropout_from must be 'start' or 'motion', got '" + dropout_from + "'");
   AIRPATH_CONFIG_CHECK(dropout_every_s == 0 || dropout_every_s > dropout_s,
                        "dropout_every_s must exceed dropout_s (or be 0 for a single dropout)");
   AIRPATH_CONFIG_CHECK(flip_probability >= 0 && flip_probability <= 1,
@@ -101,6 +103,7 @@ void SimMotive::configure(core::Context& ctx) {
   s.tracking_loss_s = config_.tracking_loss_s;
   s.dropout_s = config_.dropout_s;
   s.dropout_start_s = config_.dropout_start_s;
+  s.dropout_from_motion = config_.dropout_from == "motion";
   s.dropout_every_s = config_.dropout_every_s;
   s.flip_probability = config_.flip_probability;
   s.flip_frames = config_.flip_frames;

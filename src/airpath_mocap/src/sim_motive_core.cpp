@@ -107,6 +107,9 @@ MotiveSimulator::MotiveSimulator(SimMotiveSettings settings, int64_t start_ns)
 
 void MotiveSimulator::add_ground_truth(int64_t t, const Pose2& pose, double v, double w) {
   truth_.add(t, pose, v, w);
+  if (!first_motion_ns_ && (std::abs(v) > 1e-3 || std::abs(w) > 1e-3)) {
+    first_motion_ns_ = t;
+  }
 }
 
 int64_t MotiveSimulator::due_ns(uint64_t k) const {
@@ -126,9 +129,12 @@ bool MotiveSimulator::make_frame(uint64_t k, int64_t transmit_ns, natnet::FrameO
   const SimMotiveSettings& s = settings_;
   const int64_t due = due_ns(k);
   const int64_t exposure = due - ns(s.latency_s);
-  const double since_start = 1e-9 * static_cast<double>(due - start_ns_);
-  if (s.dropout_s > 0.0 && since_start >= s.dropout_start_s) {
-    double phase = since_start - s.dropout_start_s;
+  // The dropout clock: from the start, or from the robot's first motion (none before it).
+  const std::optional<int64_t> origin =
+      s.dropout_from_motion ? first_motion_ns_ : std::optional<int64_t>(start_ns_);
+  const double since_origin_s = origin ? 1e-9 * static_cast<double>(due - *origin) : -1.0;
+  if (s.dropout_s > 0.0 && origin && since_origin_s >= s.dropout_start_s) {
+    double phase = since_origin_s - s.dropout_start_s;
     if (s.dropout_every_s > 0.0) {
       phase = std::fmod(phase, s.dropout_every_s);
     }

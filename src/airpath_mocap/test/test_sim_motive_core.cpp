@@ -132,6 +132,32 @@ TEST(MotiveSimulator, dropouts_have_the_configured_length_and_period) {
   EXPECT_EQ(sim.counters().frames_dropped, 120u);
 }
 
+TEST(MotiveSimulator, a_dropout_from_motion_waits_for_the_robot_to_move) {
+  mocap::SimMotiveSettings s = quiet();
+  s.dropout_s = 0.5;
+  s.dropout_start_s = 1.0;
+  s.dropout_from_motion = true;
+  mocap::MotiveSimulator sim(s, 0);
+  natnet::FrameOfData f;
+  int first_dropped = -1;
+  int dropped = 0;
+  for (int k = 0; k < 120 * 6; ++k) {  // 6 s; the robot stands for 2.5 s, then drives
+    const int64_t t = sim.due_ns(k);
+    const bool moving = k >= 300;
+    sim.add_ground_truth(t, mocap::Pose2{moving ? 0.1 * (k - 300) / 120.0 : 0.0, 0.0, 0.0},
+                         moving ? 0.1 : 0.0, 0.0);
+    if (!sim.make_frame(k, t, f)) {
+      ++dropped;
+      if (first_dropped < 0) {
+        first_dropped = k;
+      }
+    }
+  }
+  // From the first moving sample (frame 300, 2.5 s) plus 1 s: [3.5, 4) s, once.
+  EXPECT_EQ(first_dropped, 300 + 120);
+  EXPECT_EQ(dropped, 60);
+}
+
 TEST(MotiveSimulator, tracking_loss_and_missing_truth_send_the_body_untracked) {
   mocap::SimMotiveSettings s = quiet();
   s.tracking_loss_rate_hz = 2.0;

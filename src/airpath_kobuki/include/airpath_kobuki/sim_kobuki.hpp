@@ -17,9 +17,10 @@ namespace airpath::kobuki {
 /// Every 'period_s' (50 Hz) it advances SimKobukiCore, writes one feedback packet to the pty
 /// and publishes the true pose on `sim/ground_truth` (Pose2D, sensor, frame map, source
 /// GROUND_TRUTH) for the mocap simulator and the evaluator; every second `diagnostics`
-/// (Diagnostics, state) with the pty path and counters. 'unplug_at_s' closes the pty (the
-/// robot keeps its last command, as a real one whose cable is pulled) and opens a new one
-/// 'unplug_for_s' later, so reconnecting can be exercised end to end.
+/// (Diagnostics, state) with the pty path and counters. 'unplug_at_s' after the start (or,
+/// with 'unplug_from' motion, after the robot first moves) closes the pty (the robot keeps its
+/// last command, as a real one whose cable is pulled) and opens a new one 'unplug_for_s'
+/// later, so reconnecting can be exercised end to end.
 class SimKobuki : public core::Component {
  public:
   struct Config {
@@ -50,6 +51,7 @@ class SimKobuki : public core::Component {
     std::vector<uint32_t> unique_id = {97713968u, 842422349u, 1361404194u};
     uint32_t seed = 1;
     double unplug_at_s = 0.0;
+    std::string unplug_from = "start";  ///< start | motion
     double unplug_for_s = 1.0;
 
     template <class A>
@@ -82,7 +84,9 @@ class SimKobuki : public core::Component {
       a("firmware_version", firmware_version, "", "reported firmware version");
       a("unique_id", unique_id, "", "reported unique id, three numbers");
       a("seed", seed, "", "seed of the gyro noise");
-      a("unplug_at_s", unplug_at_s, "s", "close the pty this long after start (0: never)");
+      a("unplug_at_s", unplug_at_s, "s", "close the pty this long after unplug_from (0: never)");
+      a("unplug_from", unplug_from, "",
+        "what unplug_at_s counts from: start (activation) or motion (the robot's first)");
       a("unplug_for_s", unplug_for_s, "s", "open a new pty this long after unplugging");
     }
     void validate() const;

@@ -50,6 +50,7 @@ class SimMotive : public core::Component {
     double tracking_loss_s = 0.1;
     double dropout_s = 0.0;
     double dropout_start_s = 5.0;
+    std::string dropout_from = "start";  ///< start | motion
     double dropout_every_s = 0.0;
     double flip_probability = 0.0;
     int32_t flip_frames = 1;
@@ -92,7 +93,9 @@ class SimMotive : public core::Component {
       a("tracking_loss_rate_hz", tracking_loss_rate_hz, "Hz", "mean rate of tracking losses");
       a("tracking_loss_s", tracking_loss_s, "s", "length of one tracking loss");
       a("dropout_s", dropout_s, "s", "length of an injected dropout (0: none)");
-      a("dropout_start_s", dropout_start_s, "s", "first dropout after activation");
+      a("dropout_start_s", dropout_start_s, "s", "first dropout after dropout_from");
+      a("dropout_from", dropout_from, "",
+        "what dropout_start_s counts from: start (activation) or motion (the robot's first)");
       a("dropout_every_s", dropout_every_s, "s", "dropout period (0: only one)");
       a("flip_probability", flip_probability, "",
         "per-frame probability of a 180 deg heading flip");

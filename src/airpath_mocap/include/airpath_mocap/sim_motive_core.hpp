@@ -54,7 +54,10 @@ struct SimMotiveSettings {
   double tracking_loss_rate_hz = 0.0;  ///< mean rate of tracking-loss events
   double tracking_loss_s = 0.1;        ///< length of one
   double dropout_s = 0.0;              ///< length of a dropout: no frames at all (0: none)
-  double dropout_start_s = 5.0;        ///< first dropout, after the start
+  double dropout_start_s = 5.0;        ///< first dropout, after the start or the first motion
+  /// What dropout_start_s counts from: false, the simulator's start; true, the robot's first
+  /// motion (ground truth moving), so a test's dropout comes mid-path however long start-up takes.
+  bool dropout_from_motion = false;
   double dropout_every_s = 0.0;        ///< dropout period (0: only one)
   double flip_probability = 0.0;       ///< per frame: a 180 deg heading flip starts
   int flip_frames = 1;                 ///< frames one flip lasts
@@ -101,6 +104,8 @@ class MotiveSimulator {
  public:
   MotiveSimulator(SimMotiveSettings settings, int64_t start_ns);
 
+  /// A ground-truth sample; the first one with the robot moving (|v| or |w| above 1 mm/s or
+  /// 1 mrad/s) is the robot's first motion.
   void add_ground_truth(int64_t stamp_ns, const Pose2& pose, double v_m_s, double w_rad_s);
 
   /// When frame 'k' is due to be sent.
@@ -130,6 +135,7 @@ class MotiveSimulator {
   std::uniform_real_distribution<double> uniform_{0.0, 1.0};
   int flip_left_ = 0;
   int64_t loss_until_ns_ = INT64_MIN;  // no tracking loss yet
+  std::optional<int64_t> first_motion_ns_;  // the first ground truth with the robot moving
   Pose2 last_tracked_{};
   SimMotiveCounters counters_;
 };
