@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "airpath_core/endpoint.hpp"
+#include "airpath_core/testing.hpp"
 
 using airpath::core::Clock;
 using airpath::core::Executor;
@@ -20,7 +21,7 @@ using airpath::msg::Chatter;
 
 namespace {
 
-dds_domainid_t test_domain() { return static_cast<dds_domainid_t>(30 + getpid() % 150); }
+using airpath::core::testing::test_domain;
 
 std::string unique_topic(const char* base) { return std::string(base) + "_" + std::to_string(getpid()); }
 

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "airpath_core/executor.hpp"
+#include "airpath_core/testing.hpp"
 
 using airpath::core::Clock;
 using airpath::core::Executor;
@@ -17,7 +18,7 @@ using airpath::core::Participant;
 
 namespace {
 
-dds_domainid_t test_domain() { return static_cast<dds_domainid_t>(30 + getpid() % 150); }
+using airpath::core::testing::test_domain;
 
 // Keeps the maximum of 'value' seen in 'max'.
 void raise_max(std::atomic<int>& max, int value) {

@@ -6,6 +6,7 @@
 #include <tuple>
 
 #include "airpath_core/endpoint.hpp"
+#include "airpath_core/testing.hpp"
 #include "airpath_msgs/compare.hpp"
 #include "airpath_msgs/example.hpp"
 #include "airpath_msgs/type_list.hpp"
@@ -38,7 +39,7 @@ TYPED_TEST_SUITE(RoundTrip, AsGtestTypes<airpath::msg::AllTopicTypes>::type, Typ
 // loaned take, delivered to a callback by the executor.
 TYPED_TEST(RoundTrip, typed_write_and_loaned_take_preserve_every_field) {
   using T = TypeParam;
-  const airpath::core::Participant participant(static_cast<dds_domainid_t>(30 + getpid() % 150));
+  const airpath::core::Participant participant(airpath::core::testing::test_domain());
   const airpath::core::Clock clock;
   airpath::core::Executor exec(participant, clock, 1);
   auto& strand = exec.create_strand("reader");

@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include "airpath_core/host.hpp"
+#include "airpath_core/testing.hpp"
 
 using airpath::core::ComponentIndex;
 
@@ -24,7 +25,7 @@ TEST(LoadExamples, index_lists_and_loads_both_types) {
 TEST(LoadExamples, talker_and_listener_exchange_messages_in_one_host) {
   airpath::core::ProcessSpec spec;
   spec.name = "test";
-  spec.domain_id = static_cast<dds_domainid_t>(30 + getpid() % 150);
+  spec.domain_id = airpath::core::testing::test_domain();
   spec.instances.push_back({"talker", "airpath_examples::Talker",
                             YAML::Load("{period_s: 0.01, count: 5}"), {}, {}, 1});
   spec.instances.push_back({"listener", "airpath_examples::Listener",

@@ -23,6 +23,7 @@
 
 #include "airpath_core/endpoint.hpp"
 #include "airpath_core/host.hpp"
+#include "airpath_core/testing.hpp"
 #include "airpath_kobuki/protocol_core.hpp"
 #include "airpath_kobuki/serial_port.hpp"
 #include "airpath_kobuki/sim_core.hpp"
@@ -323,7 +324,7 @@ int main(int argc, char** argv) {
               static_cast<unsigned long long>(chunked.counts.checksum_errors),
               static_cast<unsigned long long>(chunked.counts.discarded_bytes));
 
-  const auto domain = static_cast<dds_domainid_t>(30 + getpid() % 150);
+  const auto domain = airpath::core::testing::test_domain();
   const LatencyRun fast = run_latency(true, samples, domain);
   const LatencyRun paced = run_latency(false, samples, domain);
   std::printf("command latency, VelocityCommand write -> its bytes on the pty master:\n");

@@ -17,10 +17,11 @@
 
 #include "airpath_core/endpoint.hpp"
 #include "airpath_core/host.hpp"
+#include "airpath_core/testing.hpp"
 
 namespace airpath::kobuki::test {
 
-inline dds_domainid_t test_domain() { return static_cast<dds_domainid_t>(30 + getpid() % 150); }
+using core::testing::test_domain;
 
 /// A Host running on its own thread until stopped (or destroyed).
 class HostThread {

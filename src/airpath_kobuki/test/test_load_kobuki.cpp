@@ -6,6 +6,7 @@
 #include <string>
 
 #include "airpath_core/host.hpp"
+#include "airpath_core/testing.hpp"
 
 using airpath::core::ComponentIndex;
 using airpath::core::ConfigError;
@@ -66,7 +67,7 @@ TEST(LoadKobuki, bad_parameters_are_rejected_with_a_clear_message) {
 TEST(LoadKobuki, driver_and_simulator_run_in_a_host_without_a_robot) {
   airpath::core::ProcessSpec spec;
   spec.name = "test";
-  spec.domain_id = static_cast<dds_domainid_t>(30 + getpid() % 150);
+  spec.domain_id = airpath::core::testing::test_domain();
   spec.instances.push_back({"kobuki_driver", "airpath_kobuki::KobukiDriver",
                             YAML::Load("{device: /nonexistent/kobuki}"), {}, {}, 1});
   spec.instances.push_back({"sim_kobuki", "airpath_kobuki::SimKobuki", YAML::Node(), {}, {}, 2});
@@ -82,7 +83,7 @@ TEST(LoadKobuki, simulator_refuses_to_replace_a_file_with_its_pty_link) {
   { std::ofstream(file) << "precious\n"; }
   airpath::core::ProcessSpec spec;
   spec.name = "test";
-  spec.domain_id = static_cast<dds_domainid_t>(30 + getpid() % 150);
+  spec.domain_id = airpath::core::testing::test_domain();
   spec.instances.push_back({"sim_kobuki", "airpath_kobuki::SimKobuki",
                             YAML::Load("{pty_link: " + file.string() + "}"), {}, {}, 1});
   airpath::core::Host host(spec, ComponentIndex());

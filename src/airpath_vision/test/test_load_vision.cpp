@@ -5,6 +5,7 @@
 #include <string>
 
 #include "airpath_core/host.hpp"
+#include "airpath_core/testing.hpp"
 
 namespace {
 
@@ -61,7 +62,7 @@ TEST(LoadVision, rejects_bad_parameters_with_a_clear_message) {
 TEST(LoadVision, host_runs_all_three_with_defaults) {
   airpath::core::ProcessSpec spec;
   spec.name = "vision";
-  spec.domain_id = static_cast<dds_domainid_t>(30 + getpid() % 150);
+  spec.domain_id = airpath::core::testing::test_domain();
   int line = 1;
   for (const char* type : kTypes) {
     const std::string name = std::string(type).substr(std::string(type).find("::") + 2);

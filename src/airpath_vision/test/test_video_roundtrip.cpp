@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "airpath_core/host.hpp"
+#include "airpath_core/testing.hpp"
 #include "airpath_vision/synthetic_scene.hpp"
 
 namespace {
@@ -44,7 +45,7 @@ TEST(VideoRoundtrip, detections_of_a_played_video_match_the_known_centres) {
 
   airpath::core::ProcessSpec spec;
   spec.name = "roundtrip";
-  spec.domain_id = static_cast<dds_domainid_t>(30 + getpid() % 150);
+  spec.domain_id = airpath::core::testing::test_domain();
   spec.instances.push_back({"camera", "airpath_vision::Camera",
                             YAML::Load("{source: video, exit_at_end: true, exit_delay_s: 0.2, video_file: '" +
                                        file.string() + "'}"),
