@@ -73,10 +73,13 @@ void PoseFusion::configure(core::Context& ctx) {
         if (s.last_instance_handle != own_instance_) {
           return;
         }
-        if (deadline_misses_++ == 0 || deadline_misses_ % 100 == 0) {
+        // Each outage once (the diagnostics count every miss).
+        if (mocap_outages_.missed(ctx_->clock().now_ns())) {
           ctx_->log().warn(
-              "no mocap of rigid body {} for {} s ({} times so far): bridging with odometry",
-              config_.rigid_body_id, config_.mocap_deadline_s, deadline_misses_);
+              "no mocap of rigid body {} for {} s (outage {}, {} deadline misses so far): "
+              "bridging with odometry",
+              config_.rigid_body_id, config_.mocap_deadline_s, mocap_outages_.outages(),
+              mocap_outages_.misses());
         }
       });
   odometry_reader_ = ctx.create_reader<msg::Odometry>(
@@ -97,7 +100,11 @@ void PoseFusion::cleanup() {
 }
 
 void PoseFusion::on_mocap(const msg::MocapRigidBody& m) {
-  if (m.id != config_.rigid_body_id || !m.tracking_valid) {
+  if (m.id != config_.rigid_body_id) {
+    return;
+  }
+  mocap_outages_.sample();  // the body's stream is back (tracked or not: the deadline's view)
+  if (!m.tracking_valid) {
     return;
   }
   PoseEstimate e;
@@ -160,7 +167,8 @@ void PoseFusion::publish_diagnostics() {
       .add("initialisations", c.initialisations)
       .add("odometry_outputs", c.odometry_outputs)
       .add("odometry_samples", odometry_samples_)
-      .add("mocap_deadline_misses", deadline_misses_);
+      .add("mocap_deadline_misses", mocap_outages_.misses())
+      .add("mocap_outages", mocap_outages_.outages());
   msg::DiagnosticLevel level = airpath_msg_DIAG_OK;
   std::string text = "fusing mocap and odometry";
   if (!filter_->initialised()) {

@@ -314,4 +314,18 @@ PoseEstimate OdometryAligner::add_odometry(const OdometrySample& s) {
   return e;
 }
 
+bool OutageLog::missed(int64_t now_ns) {
+  ++misses_;
+  if (out_) {
+    return false;  // the same outage
+  }
+  out_ = true;
+  ++outages_;
+  if (logged_ns_ && now_ns - *logged_ns_ < min_interval_ns_) {
+    return false;
+  }
+  logged_ns_ = now_ns;
+  return true;
+}
+
 }  // namespace airpath::mocap

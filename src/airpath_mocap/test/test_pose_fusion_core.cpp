@@ -397,3 +397,18 @@ TEST(OdometryAligner, continues_from_the_fused_pose_and_grows_its_covariance) {
   EXPECT_NEAR(e.covariance[0], 1e-6 + 1e-4, 1e-9);
   EXPECT_FALSE(a.align(10'000 * kMs, {0, 0, 0}, {}));  // no odometry at that time
 }
+
+TEST(OutageLog, logs_each_outage_once_and_at_most_once_a_second) {
+  mocap::OutageLog log(1'000'000'000);
+  const auto s = [](double t) { return static_cast<int64_t>(t * 1e9); };
+  EXPECT_TRUE(log.missed(s(0.5)));   // a start-up hiccup
+  EXPECT_FALSE(log.missed(s(0.6)));  // the same outage
+  log.sample();
+  EXPECT_TRUE(log.missed(s(9.0)));   // a later outage is logged, not hidden behind the first
+  log.sample();
+  EXPECT_FALSE(log.missed(s(9.5)));  // within a second of the last line: counted only
+  log.sample();
+  EXPECT_TRUE(log.missed(s(10.1)));
+  EXPECT_EQ(log.outages(), 4u);
+  EXPECT_EQ(log.misses(), 5u);
+}

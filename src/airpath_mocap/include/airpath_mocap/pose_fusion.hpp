@@ -99,7 +99,7 @@ class PoseFusion : public core::Component {
   std::unique_ptr<internal::DiagnosticsPublisher> diagnostics_;
   std::unique_ptr<core::Timer> diagnostics_timer_;
   uint64_t published_ = 0;
-  uint64_t deadline_misses_ = 0;
+  OutageLog mocap_outages_{1'000'000'000};  // one line a second at most
   dds_instance_handle_t own_instance_ = 0;
   uint64_t odometry_samples_ = 0;
   PoseSourceKind last_source_ = PoseSourceKind::kFused;

@@ -182,6 +182,27 @@ class OdometryAligner {
   std::array<double, 2> base_variance_{0.0, 0.0};
 };
 
+/// Counts a stream's outages (deadline misses with a sample in between) and says which to
+/// log: each outage once, at most one line per 'min_interval_ns', so a flapping stream cannot
+/// flood the log and a second outage mid-run is not hidden behind a start-up one.
+class OutageLog {
+ public:
+  explicit OutageLog(int64_t min_interval_ns) : min_interval_ns_(min_interval_ns) {}
+  /// A missed deadline at 'now_ns': true when it starts an outage that is to be logged.
+  bool missed(int64_t now_ns);
+  /// A sample arrived: the next miss starts a new outage.
+  void sample() { out_ = false; }
+  uint64_t misses() const { return misses_; }
+  uint64_t outages() const { return outages_; }
+
+ private:
+  int64_t min_interval_ns_;
+  uint64_t misses_ = 0;
+  uint64_t outages_ = 0;
+  bool out_ = false;
+  std::optional<int64_t> logged_ns_;
+};
+
 }  // namespace airpath::mocap
 
 #endif  // AIRPATH_MOCAP__POSE_FUSION_CORE_HPP_
