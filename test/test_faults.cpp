@@ -165,8 +165,8 @@ TEST_F(SystemTest, serial_unplugged_mid_path_the_driver_reconnects_within_2_s) {
   // The first "simulated Kobuki on" after the unplug is the new pty, the first "receiving
   // feedback" after that the driver back on it (under a sanitizer a slow start-up may have
   // said "receiving feedback" twice before the unplug).
-  const size_t replugged_at = r.err.find("simulated Kobuki on ", r.err.find(unplugged));
-  const std::string replugged = line_with(r.err, "simulated Kobuki on ", replugged_at);
+  const size_t replugged_at = r.err.find("simulated Kobuki on /", r.err.find(unplugged));
+  const std::string replugged = line_with(r.err, "simulated Kobuki on /", replugged_at);
   const std::string back = line_with(r.err, "receiving feedback from the Kobuki", replugged_at);
   ASSERT_FALSE(replugged.empty()) << r.err;
   ASSERT_FALSE(back.empty()) << r.err;

@@ -1,6 +1,5 @@
 // Copyright 2026 airpath developers. Apache-2.0.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include "airpath_core/host.hpp"
 #include "airpath_core/testing.hpp"

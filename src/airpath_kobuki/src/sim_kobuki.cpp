@@ -35,6 +35,13 @@ void SimKobuki::Config::validate() const {
                        "unplug_from must be 'start' or 'motion', got '" + unplug_from + "'");
 }
 
+namespace {
+
+// Above 1 mm/s or 1 mrad/s the robot moves (standing, the model is at exactly 0).
+constexpr double kMovingSpeed = 1e-3;
+
+}  // namespace
+
 struct SimKobuki::Impl {
   core::Context* ctx = nullptr;
   Config config;
@@ -96,10 +103,6 @@ struct SimKobuki::Impl {
 
   void tick() {
     const int64_t t = now();
-    const SimTruth& truth = core->truth();
-    if (!first_motion_ns && (std::abs(truth.v_m_s) > 1e-3 || std::abs(truth.w_rad_s) > 1e-3)) {
-      first_motion_ns = t;
-    }
     const std::optional<int64_t> unplug_origin =
         config.unplug_from == "motion" ? first_motion_ns : std::optional<int64_t>(active_ns);
     if (config.unplug_at_s > 0.0 && !unplug_done && !unplugged && unplug_origin &&
@@ -123,6 +126,13 @@ struct SimKobuki::Impl {
       }
     }
     const std::vector<uint8_t> packet = core->step(t);
+    // The first motion, as the ground truth published below shows it (the simulated Motive's
+    // dropout_from: motion sees the same sample).
+    const SimTruth& truth = core->truth();
+    if (!first_motion_ns && (std::abs(truth.v_m_s) > kMovingSpeed ||
+                             std::abs(truth.w_rad_s) > kMovingSpeed)) {
+      first_motion_ns = t;
+    }
     if (pty && !write_bytes(pty->master_fd(), packet)) {
       // Nobody is reading the slave: a real robot streams into the void too.
       ++unread_packets;
@@ -245,7 +255,6 @@ void SimKobuki::configure(core::Context& ctx) {
 
 void SimKobuki::activate() {
   impl_->active_ns = impl_->now();
-  impl_->first_motion_ns.reset();
   impl_->core->advance(impl_->active_ns);
 }
 

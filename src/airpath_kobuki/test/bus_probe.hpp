@@ -2,8 +2,6 @@
 #ifndef AIRPATH_KOBUKI__BUS_PROBE_HPP_
 #define AIRPATH_KOBUKI__BUS_PROBE_HPP_
 
-#include <unistd.h>
-
 #include <atomic>
 #include <chrono>
 #include <condition_variable>

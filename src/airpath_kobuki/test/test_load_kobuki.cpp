@@ -1,5 +1,6 @@
 // Copyright 2026 airpath developers. Apache-2.0.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -55,6 +56,9 @@ TEST(LoadKobuki, bad_parameters_are_rejected_with_a_clear_message) {
               .find("firmware_version must look like 1.2.0"),
             std::string::npos);
   EXPECT_NE(rejection("airpath_kobuki::SimKobuki", "{unique_id: [1, 2]}").find("three numbers"),
+            std::string::npos);
+  EXPECT_NE(rejection("airpath_kobuki::SimKobuki", "{unplug_from: motoin}")
+              .find("unplug_from must be 'start' or 'motion', got 'motoin'"),
             std::string::npos);
   EXPECT_NE(rejection("airpath_kobuki::SimKobuki", "{initial_left_ticks: 70000}")
               .find("0..65535"),

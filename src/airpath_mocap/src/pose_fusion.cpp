@@ -1,6 +1,7 @@
 // Copyright 2026 airpath developers. Apache-2.0.
 #include "airpath_mocap/pose_fusion.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "diagnostics.hpp"
@@ -73,8 +74,10 @@ void PoseFusion::configure(core::Context& ctx) {
         if (s.last_instance_handle != own_instance_) {
           return;
         }
-        // Each outage once (the diagnostics count every miss).
-        if (mocap_outages_.missed(ctx_->clock().now_ns())) {
+        // One line per outage (the diagnostics count every miss; one callback may report
+        // several).
+        if (mocap_outages_.missed(ctx_->clock().now_ns(),
+                                  static_cast<uint64_t>(std::max(1, s.total_count_change)))) {
           ctx_->log().warn(
               "no mocap of rigid body {} for {} s (outage {}, {} deadline misses so far): "
               "bridging with odometry",

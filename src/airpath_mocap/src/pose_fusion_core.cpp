@@ -314,16 +314,17 @@ PoseEstimate OdometryAligner::add_odometry(const OdometrySample& s) {
   return e;
 }
 
-bool OutageLog::missed(int64_t now_ns) {
-  ++misses_;
-  if (out_) {
-    return false;  // the same outage
+bool OutageLog::missed(int64_t now_ns, uint64_t count) {
+  misses_ += count;
+  if (!out_) {
+    out_ = true;
+    logged_ = false;
+    ++outages_;
   }
-  out_ = true;
-  ++outages_;
-  if (logged_ns_ && now_ns - *logged_ns_ < min_interval_ns_) {
+  if (logged_ || (logged_ns_ && now_ns - *logged_ns_ < min_interval_ns_)) {
     return false;
   }
+  logged_ = true;
   logged_ns_ = now_ns;
   return true;
 }

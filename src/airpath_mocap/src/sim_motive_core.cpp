@@ -35,6 +35,9 @@ bool iequals(std::string_view a, std::string_view b) {
          });
 }
 
+// Above 1 mm/s or 1 mrad/s the robot moves (the simulated Kobuki stands at exactly 0).
+constexpr double kMovingSpeed = 1e-3;
+
 // Marker size of a typical 14 mm passive marker.
 constexpr float kMarkerSize_m = 0.014F;
 
@@ -107,7 +110,7 @@ MotiveSimulator::MotiveSimulator(SimMotiveSettings settings, int64_t start_ns)
 
 void MotiveSimulator::add_ground_truth(int64_t t, const Pose2& pose, double v, double w) {
   truth_.add(t, pose, v, w);
-  if (!first_motion_ns_ && (std::abs(v) > 1e-3 || std::abs(w) > 1e-3)) {
+  if (!first_motion_ns_ && (std::abs(v) > kMovingSpeed || std::abs(w) > kMovingSpeed)) {
     first_motion_ns_ = t;
   }
 }
@@ -132,9 +135,11 @@ bool MotiveSimulator::make_frame(uint64_t k, int64_t transmit_ns, natnet::FrameO
   // The dropout clock: from the start, or from the robot's first motion (none before it).
   const std::optional<int64_t> origin =
       s.dropout_from_motion ? first_motion_ns_ : std::optional<int64_t>(start_ns_);
-  const double since_origin_s = origin ? 1e-9 * static_cast<double>(due - *origin) : -1.0;
-  if (s.dropout_s > 0.0 && origin && since_origin_s >= s.dropout_start_s) {
-    double phase = since_origin_s - s.dropout_start_s;
+  // Seconds into the dropout schedule (negative: before the first dropout).
+  const double phase_s =
+      origin ? 1e-9 * static_cast<double>(due - *origin) - s.dropout_start_s : -1.0;
+  if (s.dropout_s > 0.0 && phase_s >= 0.0) {
+    double phase = phase_s;
     if (s.dropout_every_s > 0.0) {
       phase = std::fmod(phase, s.dropout_every_s);
     }

@@ -42,6 +42,7 @@ TEST(LoadMocap, bad_parameters_are_rejected_before_anything_starts) {
       {"airpath_mocap::SimMotive", "{rate_hz: 0}", "rate_hz"},
       {"airpath_mocap::SimMotive", "{flip_probability: 2}", "flip_probability"},
       {"airpath_mocap::SimMotive", "{dropout_s: 2, dropout_every_s: 1}", "dropout_every_s"},
+      {"airpath_mocap::SimMotive", "{dropout_from: moving}", "dropout_from must be"},
       {"airpath_mocap::PoseFusion", "{heading_gate_rad: 3.5}", "heading_gate_rad"},
       {"airpath_mocap::PoseFusion", "{max_dead_reckoning_s: 0.01}", "mocap_fresh_s"},
       {"airpath_mocap::OdometryPose", "{initial_x_m: .nan}", "finite"},

@@ -406,9 +406,20 @@ TEST(OutageLog, logs_each_outage_once_and_at_most_once_a_second) {
   log.sample();
   EXPECT_TRUE(log.missed(s(9.0)));   // a later outage is logged, not hidden behind the first
   log.sample();
-  EXPECT_FALSE(log.missed(s(9.5)));  // within a second of the last line: counted only
+  EXPECT_FALSE(log.missed(s(9.5), 3));  // within a second of the last line: counted only
   log.sample();
   EXPECT_TRUE(log.missed(s(10.1)));
   EXPECT_EQ(log.outages(), 4u);
-  EXPECT_EQ(log.misses(), 5u);
+  EXPECT_EQ(log.misses(), 7u);
+}
+
+TEST(OutageLog, a_long_outage_right_after_a_short_one_still_gets_its_line) {
+  mocap::OutageLog log(1'000'000'000);
+  const auto s = [](double t) { return static_cast<int64_t>(t * 1e9); };
+  EXPECT_TRUE(log.missed(s(0.5)));
+  log.sample();
+  EXPECT_FALSE(log.missed(s(1.2)));  // a new outage, 0.7 s after the last line
+  EXPECT_TRUE(log.missed(s(1.6)));   // still out once the second has passed: now its line
+  EXPECT_FALSE(log.missed(s(2.7)));  // and only one
+  EXPECT_EQ(log.outages(), 2u);
 }

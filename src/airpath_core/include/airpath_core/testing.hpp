@@ -14,8 +14,7 @@
 #include "airpath_core/error.hpp"
 #include "airpath_core/host.hpp"
 
-/// Helpers for the component packages' own tests (`test_load_<component>`): not used by the
-/// product itself.
+/// Helpers for the packages' tests and benchmarks: not used by the product itself.
 namespace airpath::core::testing {
 
 /// Whether this binary is built with a sanitizer (tools/test --sanitize; gcc defines

@@ -182,14 +182,16 @@ class OdometryAligner {
   std::array<double, 2> base_variance_{0.0, 0.0};
 };
 
-/// Counts a stream's outages (deadline misses with a sample in between) and says which to
-/// log: each outage once, at most one line per 'min_interval_ns', so a flapping stream cannot
-/// flood the log and a second outage mid-run is not hidden behind a start-up one.
+/// Counts a stream's outages (deadline misses with no sample in between) and says when to log
+/// one: one line per outage, and at most one line per 'min_interval_ns', so a flapping stream
+/// cannot flood the log. An outage that begins within the interval of the last line is logged
+/// at its first miss after the interval: a long outage is never hidden behind a short one.
 class OutageLog {
  public:
   explicit OutageLog(int64_t min_interval_ns) : min_interval_ns_(min_interval_ns) {}
-  /// A missed deadline at 'now_ns': true when it starts an outage that is to be logged.
-  bool missed(int64_t now_ns);
+  /// 'count' deadline misses reported at 'now_ns': true when the current outage is to be
+  /// logged now.
+  bool missed(int64_t now_ns, uint64_t count = 1);
   /// A sample arrived: the next miss starts a new outage.
   void sample() { out_ = false; }
   uint64_t misses() const { return misses_; }
@@ -199,7 +201,8 @@ class OutageLog {
   int64_t min_interval_ns_;
   uint64_t misses_ = 0;
   uint64_t outages_ = 0;
-  bool out_ = false;
+  bool out_ = false;     // in an outage: missed since the last sample
+  bool logged_ = false;  // the current outage has its line
   std::optional<int64_t> logged_ns_;
 };
 
