@@ -136,10 +136,8 @@ bool MotiveSimulator::make_frame(uint64_t k, int64_t transmit_ns, natnet::FrameO
   const std::optional<int64_t> origin =
       s.dropout_from_motion ? first_motion_ns_ : std::optional<int64_t>(start_ns_);
   // Seconds into the dropout schedule (negative: before the first dropout).
-  const double phase_s =
-      origin ? 1e-9 * static_cast<double>(due - *origin) - s.dropout_start_s : -1.0;
-  if (s.dropout_s > 0.0 && phase_s >= 0.0) {
-    double phase = phase_s;
+  double phase = origin ? 1e-9 * static_cast<double>(due - *origin) - s.dropout_start_s : -1.0;
+  if (s.dropout_s > 0.0 && phase >= 0.0) {
     if (s.dropout_every_s > 0.0) {
       phase = std::fmod(phase, s.dropout_every_s);
     }
