@@ -42,6 +42,11 @@ void KobukiDriver::Config::validate() const {
   AIRPATH_CONFIG_CHECK(retry_initial_s > 0.0 && retry_max_s >= retry_initial_s,
                        "need 0 < retry_initial_s <= retry_max_s");
   AIRPATH_CONFIG_CHECK(wheel_base_m > 0.0, "wheel_base_m must be > 0");
+  AIRPATH_CONFIG_CHECK(left_wheel_scale >= 0.5 && left_wheel_scale <= 1.5,
+                       "left_wheel_scale must be 0.5..1.5");
+  AIRPATH_CONFIG_CHECK(right_wheel_scale >= 0.5 && right_wheel_scale <= 1.5,
+                       "right_wheel_scale must be 0.5..1.5");
+  AIRPATH_CONFIG_CHECK(gyro_scale >= 0.5 && gyro_scale <= 1.5, "gyro_scale must be 0.5..1.5");
   AIRPATH_CONFIG_CHECK(state_period_s > 0.0, "state_period_s must be > 0");
 }
 
@@ -425,6 +430,9 @@ void KobukiDriver::configure(core::Context& ctx) {
   dc.stop_on_wheel_drop = c.stop_on_wheel_drop;
   dc.odometry.use_gyro_heading = c.use_gyro_heading;
   dc.odometry.wheel_base_m = c.wheel_base_m;
+  dc.odometry.left_wheel_scale = c.left_wheel_scale;
+  dc.odometry.right_wheel_scale = c.right_wheel_scale;
+  dc.odometry.gyro_scale = c.gyro_scale;
   s.core = std::make_unique<DriverCore>(dc);
   s.backoff = Backoff(c.retry_initial_s, c.retry_max_s);
 

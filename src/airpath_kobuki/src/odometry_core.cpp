@@ -42,10 +42,18 @@ const OdometryEstimate& OdometryCore::update(const BasicSensorData& basic,
       // At start the offset is the first reading (heading 0); after a reconnect it is chosen so
       // the heading continues from where it was.
       gyro_offset_rad_ = raw - e.gyro_heading_rad;
+      gyro_turned_rad_ = 0.0;
+      last_gyro_raw_rad_ = raw;
       gyro_primed_ = true;
     }
-    e.gyro_heading_rad = wrap_angle(raw - gyro_offset_rad_);
-    e.gyro_rate_rad_s = inertial->angle_rate_cdeg_s * kCdegToRad;
+    // The reading turned U since the offset (unwrapped, |step| < pi); the heading is U /
+    // gyro_scale, computed as (raw - offset) - (1 - 1/gyro_scale) U so that the wrapped raw
+    // difference stays as it is (bit for bit) with gyro_scale 1.
+    gyro_turned_rad_ += wrap_angle(raw - last_gyro_raw_rad_);
+    last_gyro_raw_rad_ = raw;
+    const double over_read = 1.0 - 1.0 / config_.gyro_scale;
+    e.gyro_heading_rad = wrap_angle(raw - gyro_offset_rad_ - over_read * gyro_turned_rad_);
+    e.gyro_rate_rad_s = inertial->angle_rate_cdeg_s * kCdegToRad / config_.gyro_scale;
   }
   if (!primed_) {
     last_left_ = basic.left_encoder;
@@ -57,8 +65,10 @@ const OdometryEstimate& OdometryCore::update(const BasicSensorData& basic,
     }
     return e;
   }
-  const double dl = delta16(basic.left_encoder, last_left_) * config_.tick_to_m;
-  const double dr = delta16(basic.right_encoder, last_right_) * config_.tick_to_m;
+  const double dl = delta16(basic.left_encoder, last_left_) * config_.tick_to_m *
+                    config_.left_wheel_scale;
+  const double dr = delta16(basic.right_encoder, last_right_) * config_.tick_to_m *
+                    config_.right_wheel_scale;
   const int dt_ms = delta16(basic.timestamp_ms, last_stamp_ms_);
   last_left_ = basic.left_encoder;
   last_right_ = basic.right_encoder;

@@ -30,6 +30,8 @@ uint16_t ticks(uint16_t initial, double travel_m) {
 SimKobukiCore::SimKobukiCore(const Config& config, int64_t start_ns)
 : config_(config),
   rng_(config.seed),
+  jitter_(-config.latency_jitter_s, config.latency_jitter_s),
+  last_effective_ns_(start_ns),
   last_command_ns_(start_ns),
   start_ns_(start_ns),
   now_ns_(start_ns),
@@ -48,7 +50,11 @@ void SimKobukiCore::receive(std::span<const uint8_t> bytes, int64_t now_ns) {
     decode_commands(payload, decoded_, finder_.counts());
     for (const Command& c : decoded_) {
       if (const auto* bc = std::get_if<BaseControl>(&c)) {
-        pending_.push_back({now_ns + to_ns(config_.latency_s), *bc});
+        // No draw without jitter, so the gyro noise sequence of a seed stays as it was.
+        const double dead_s =
+          config_.latency_s + (config_.latency_jitter_s > 0.0 ? jitter_(rng_) : 0.0);
+        last_effective_ns_ = std::max(now_ns + to_ns(dead_s), last_effective_ns_);
+        pending_.push_back({last_effective_ns_, *bc});
         last_command_ns_ = now_ns;
         watchdog_tripped_ = false;
         ++base_controls_;
@@ -90,6 +96,7 @@ void SimKobukiCore::substep(double dt, int64_t t_ns) {
     watchdog_tripped_ = true;
     ++watchdog_stops_;
   }
+  // The firmware thinks in its nominal track; only the ground kinematics use the true one.
   const double b = kWheelBaseM;
   const WheelSpeedsMm fw = firmware_wheel_speeds(active_);
   const Velocity target{0.5 * (fw.left_mm_s + fw.right_mm_s) * 1e-3,
@@ -101,8 +108,11 @@ void SimKobukiCore::substep(double dt, int64_t t_ns) {
   }
 
   const Velocity limited = limiter_.step(target, dt);
-  const double left_cmd = limited.v_m_s - 0.5 * b * limited.w_rad_s;
-  const double right_cmd = limited.v_m_s + 0.5 * b * limited.w_rad_s;
+  // Static friction at low PWM holds a wheel commanded slower than the dead band (an
+  // assumption: no source gives a number for the Kobuki).
+  auto held = [&](double cmd) { return std::abs(cmd) < config_.dead_band_m_s ? 0.0 : cmd; };
+  const double left_cmd = held(limited.v_m_s - 0.5 * b * limited.w_rad_s);
+  const double right_cmd = held(limited.v_m_s + 0.5 * b * limited.w_rad_s);
   const double alpha = config_.wheel_lag_s > 0.0 ? 1.0 - std::exp(-dt / config_.wheel_lag_s) : 1.0;
   const double vmax = config_.max_wheel_m_s;
   truth_.left_wheel_m_s =
@@ -112,12 +122,13 @@ void SimKobukiCore::substep(double dt, int64_t t_ns) {
   left_travel_m_ += truth_.left_wheel_m_s * dt;
   right_travel_m_ += truth_.right_wheel_m_s * dt;
 
-  // Slip: the wheels turn (and the encoders count) more than the ground moves.
+  // Wheel scales (effective radius against the nominal 35 mm) and slip: the ground moves other
+  // than the encoders count.
   const double grip = 1.0 - config_.slip_fraction;
-  const double gl = grip * truth_.left_wheel_m_s;
-  const double gr = grip * truth_.right_wheel_m_s;
+  const double gl = grip * config_.left_wheel_scale * truth_.left_wheel_m_s;
+  const double gr = grip * config_.right_wheel_scale * truth_.right_wheel_m_s;
   const double v = 0.5 * (gl + gr);
-  const double w = (gr - gl) / b;
+  const double w = (gr - gl) / config_.wheel_base_m;
   const double yaw = truth_.yaw_rad;
   const double dyaw = w * dt;
   if (std::abs(dyaw) < 1e-9) {
@@ -138,7 +149,7 @@ void SimKobukiCore::substep(double dt, int64_t t_ns) {
   if (walk > 0.0) {
     gyro_bias_rad_s_ += walk * std::sqrt(dt) * normal_(rng_);
   }
-  gyro_angle_rad_ += (w + gyro_bias_rad_s_) * dt;
+  gyro_angle_rad_ += (config_.gyro_scale * w + gyro_bias_rad_s_) * dt;
 }
 
 Feedback SimKobukiCore::build_feedback() {
@@ -163,7 +174,9 @@ Feedback SimKobukiCore::build_feedback() {
   f.docking_ir = DockingIr{};
 
   const double noise = config_.gyro_noise_deg_s * kDegToRad;
-  auto rate_reading = [&] { return truth_.w_rad_s + gyro_bias_rad_s_ + noise * normal_(rng_); };
+  auto rate_reading = [&] {
+    return config_.gyro_scale * truth_.w_rad_s + gyro_bias_rad_s_ + noise * normal_(rng_);
+  };
   Inertial inertial;
   inertial.angle_cdeg = saturate16(wrap_angle(gyro_angle_rad_) * kRadToCdeg);
   inertial.angle_rate_cdeg_s = saturate16(rate_reading() * kRadToCdeg);

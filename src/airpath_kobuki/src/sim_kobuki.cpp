@@ -17,7 +17,19 @@ void SimKobuki::Config::validate() const {
   AIRPATH_CONFIG_CHECK(linear_accel_m_s2 >= 0.0 && linear_decel_m_s2 >= 0.0 &&
                          angular_accel_rad_s2 >= 0.0 && angular_decel_rad_s2 >= 0.0,
                        "acceleration limits must be >= 0 (0 switches a limit off)");
+  AIRPATH_CONFIG_CHECK(
+    latency_jitter_s == 0.0 || (latency_jitter_s > 0.0 && latency_jitter_s < latency_s),
+    "latency_jitter_s must be >= 0 and < latency_s");
   AIRPATH_CONFIG_CHECK(slip_fraction >= 0.0 && slip_fraction < 1.0, "slip_fraction must be in [0, 1)");
+  AIRPATH_CONFIG_CHECK(left_wheel_scale >= 0.5 && left_wheel_scale <= 1.5,
+                       "left_wheel_scale must be 0.5..1.5");
+  AIRPATH_CONFIG_CHECK(right_wheel_scale >= 0.5 && right_wheel_scale <= 1.5,
+                       "right_wheel_scale must be 0.5..1.5");
+  AIRPATH_CONFIG_CHECK(wheel_base_m >= 0.5 * kWheelBaseM && wheel_base_m <= 1.5 * kWheelBaseM,
+                       "wheel_base_m must be 0.115..0.345 m (0.5..1.5 x the nominal 0.230)");
+  AIRPATH_CONFIG_CHECK(dead_band_m_s >= 0.0 && dead_band_m_s <= 0.2,
+                       "dead_band_m_s must be 0..0.2 m/s");
+  AIRPATH_CONFIG_CHECK(gyro_scale >= 0.5 && gyro_scale <= 1.5, "gyro_scale must be 0.5..1.5");
   AIRPATH_CONFIG_CHECK(gyro_noise_deg_s >= 0.0 && gyro_bias_walk_deg_s_per_sqrt_s >= 0.0,
                        "gyro noise figures must be >= 0");
   AIRPATH_CONFIG_CHECK(watchdog_s >= 0.0, "watchdog_s must be >= 0 (0: off)");
@@ -215,11 +227,17 @@ void SimKobuki::configure(core::Context& ctx) {
   sc.y_m = c.y_m;
   sc.yaw_rad = c.yaw_rad;
   sc.latency_s = c.latency_s;
+  sc.latency_jitter_s = c.latency_jitter_s;
   sc.wheel_lag_s = c.wheel_lag_s;
   sc.max_wheel_m_s = c.max_wheel_m_s;
   sc.limits = {c.linear_accel_m_s2, c.linear_decel_m_s2, c.angular_accel_rad_s2,
                c.angular_decel_rad_s2};
   sc.slip_fraction = c.slip_fraction;
+  sc.left_wheel_scale = c.left_wheel_scale;
+  sc.right_wheel_scale = c.right_wheel_scale;
+  sc.wheel_base_m = c.wheel_base_m;
+  sc.dead_band_m_s = c.dead_band_m_s;
+  sc.gyro_scale = c.gyro_scale;
   sc.gyro_noise_deg_s = c.gyro_noise_deg_s;
   sc.gyro_bias_deg_s = c.gyro_bias_deg_s;
   sc.gyro_bias_walk_deg_s_per_sqrt_s = c.gyro_bias_walk_deg_s_per_sqrt_s;

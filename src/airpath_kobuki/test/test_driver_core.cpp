@@ -299,3 +299,18 @@ TEST(Backoff, doubles_up_to_the_maximum_and_resets) {
   b.reset();
   EXPECT_EQ(b.next_delay_s(), 0.25);
 }
+
+TEST(DriverCore, odometry_uses_the_calibration_constants) {
+  DriverCore::Config c;
+  c.odometry.left_wheel_scale = 1.03;
+  c.odometry.right_wheel_scale = 1.03;
+  Rig nominal, calibrated(c);
+  for (Rig* rig : {&nominal, &calibrated}) {
+    rig->start();
+    rig->ticks = 1000;
+    rig->packet(20 * kMs);
+  }
+  // 1000 ticks = 0.0853 m on the encoders; 3 % more over ground.
+  EXPECT_NEAR(nominal.core.odometry().x_m, 1000 * kTickToM, 1e-12);
+  EXPECT_NEAR(calibrated.core.odometry().x_m, 1.03 * 1000 * kTickToM, 1e-12);
+}

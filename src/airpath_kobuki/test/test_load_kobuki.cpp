@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <utility>
 
 #include "airpath_core/host.hpp"
 #include "airpath_core/testing.hpp"
@@ -63,6 +64,43 @@ TEST(LoadKobuki, bad_parameters_are_rejected_with_a_clear_message) {
   EXPECT_NE(rejection("airpath_kobuki::SimKobuki", "{initial_left_ticks: 70000}")
               .find("0..65535"),
             std::string::npos);
+}
+
+// The calibration parameters: a robot unlike the nominal one (simulator) and the driver's
+// odometry constants with the same meaning; out of range is refused naming the parameter.
+TEST(LoadKobuki, calibration_parameters_are_range_checked) {
+  const ComponentIndex index;
+  EXPECT_NO_THROW(index.load("airpath_kobuki::SimKobuki")
+                    .validate(YAML::Load("{latency_jitter_s: 0.02, left_wheel_scale: 1.01, "
+                                         "right_wheel_scale: 0.99, wheel_base_m: 0.235, "
+                                         "dead_band_m_s: 0.01, gyro_scale: 1.02}")));
+  EXPECT_NO_THROW(index.load("airpath_kobuki::KobukiDriver")
+                    .validate(YAML::Load("{left_wheel_scale: 1.01, right_wheel_scale: 0.99, "
+                                         "gyro_scale: 1.02, wheel_base_m: 0.235}")));
+  const std::pair<const char*, const char*> sim_cases[] = {
+    {"{latency_jitter_s: -0.01}", "latency_jitter_s must be >= 0 and < latency_s"},
+    {"{latency_jitter_s: 0.1}", "latency_jitter_s must be >= 0 and < latency_s"},  // = latency_s
+    {"{latency_s: 0, latency_jitter_s: 0.01}", "latency_jitter_s must be >= 0 and < latency_s"},
+    {"{left_wheel_scale: 1.6}", "left_wheel_scale must be 0.5..1.5"},
+    {"{right_wheel_scale: 0.4}", "right_wheel_scale must be 0.5..1.5"},
+    {"{wheel_base_m: 235}", "wheel_base_m must be 0.115..0.345 m"},
+    {"{dead_band_m_s: 0.3}", "dead_band_m_s must be 0..0.2 m/s"},
+    {"{dead_band_m_s: -0.01}", "dead_band_m_s must be 0..0.2 m/s"},
+    {"{gyro_scale: 0}", "gyro_scale must be 0.5..1.5"},
+  };
+  for (const auto& [yaml, message] : sim_cases) {
+    EXPECT_NE(rejection("airpath_kobuki::SimKobuki", yaml).find(message), std::string::npos)
+      << yaml;
+  }
+  const std::pair<const char*, const char*> driver_cases[] = {
+    {"{left_wheel_scale: 2}", "left_wheel_scale must be 0.5..1.5"},
+    {"{right_wheel_scale: 0.49}", "right_wheel_scale must be 0.5..1.5"},
+    {"{gyro_scale: 1.51}", "gyro_scale must be 0.5..1.5"},
+  };
+  for (const auto& [yaml, message] : driver_cases) {
+    EXPECT_NE(rejection("airpath_kobuki::KobukiDriver", yaml).find(message), std::string::npos)
+      << yaml;
+  }
 }
 
 // Both run in a host with defaults, except that the driver's device is one that surely does

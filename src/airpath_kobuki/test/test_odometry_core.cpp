@@ -161,3 +161,61 @@ TEST(OdometryCore, wrap_angle_maps_to_minus_pi_pi) {
   EXPECT_NEAR(wrap_angle(-kPi / 2), -kPi / 2, 1e-12);
   EXPECT_NEAR(wrap_angle(7.0), 7.0 - 2 * kPi, 1e-12);
 }
+
+TEST(OdometryCore, wheel_scales_scale_each_wheels_travel) {
+  OdometryCore::Config c{kWheelBaseM, kTickToM, false};
+  c.left_wheel_scale = 1.02;
+  c.right_wheel_scale = 0.99;
+  OdometryCore odo(c);
+  odo.update(sample(0, 0, 0), std::nullopt);
+  const auto& e = odo.update(sample(20, 1000, 1000), std::nullopt);
+  const double enc = 1000 * kTickToM;  // 0.0853 m on both encoders
+  EXPECT_NEAR(e.left_wheel_m_s, 1.02 * enc / 0.02, 1e-12);
+  EXPECT_NEAR(e.right_wheel_m_s, 0.99 * enc / 0.02, 1e-12);
+  // Centre (1.02 + 0.99) / 2 = 1.005 e; the encoder heading (0.99 - 1.02) e / b = -0.0111 rad.
+  EXPECT_NEAR(e.distance_m, 1.005 * enc, 1e-12);
+  EXPECT_NEAR(e.yaw_rad, -0.03 * enc / kWheelBaseM, 1e-12);
+  EXPECT_NEAR(e.w_rad_s, -0.03 * enc / kWheelBaseM / 0.02, 1e-9);
+}
+
+TEST(OdometryCore, gyro_scale_divides_angle_increments_and_rates_across_the_wrap) {
+  // A gyro that over-reads by 2 %: one and a half true turns at 1 rad/s read 1.02 times as
+  // far, wrapped to +-180 deg by the robot. The calibrated heading follows the truth, the
+  // nominal one follows the reading.
+  OdometryCore::Config c;
+  c.gyro_scale = 1.02;
+  OdometryCore calibrated(c);
+  OdometryCore nominal;
+  const double start_deg = -170.0;  // an arbitrary first reading: it becomes the offset
+  auto reading = [&](double true_deg) {
+    const double r = std::remainder(start_deg + 1.02 * true_deg, 360.0);
+    return gyro(r, 1.02 * 57.2957795);
+  };
+  double raw_first = 0.0;
+  for (int k = 0; k <= 471; ++k) {  // 471 * 0.02 s = 9.42 rad = 1.5 turns
+    const double true_deg = k * 0.02 * 57.2957795;
+    const Inertial g = reading(true_deg);
+    const auto stamp = static_cast<uint16_t>(20 * k);
+    calibrated.update(sample(stamp, 0, 0), g);
+    const auto& n = nominal.update(sample(stamp, 0, 0), g);
+    const double raw = g.angle_cdeg * (kPi / 18000.0);
+    if (k == 0) raw_first = raw;
+    // The default keeps the plain difference to the first reading, bit for bit.
+    ASSERT_EQ(n.gyro_heading_rad, wrap_angle(raw - raw_first)) << k;
+    ASSERT_NEAR(wrap_angle(calibrated.estimate().gyro_heading_rad - true_deg * kPi / 180.0), 0.0,
+                2e-4) << k;
+  }
+  const double truth = 471 * 0.02;
+  EXPECT_NEAR(wrap_angle(calibrated.estimate().yaw_rad - truth), 0.0, 2e-4);
+  // The nominal heading is 2 % of 9.42 rad = 0.188 rad ahead.
+  EXPECT_NEAR(wrap_angle(nominal.estimate().yaw_rad - truth), 0.02 * truth, 2e-4);
+  EXPECT_NEAR(calibrated.estimate().gyro_rate_rad_s, 1.0, 2e-4);  // 0.01 deg/s quantisation
+  EXPECT_NEAR(nominal.estimate().w_rad_s, 1.02, 2e-4);
+  // A reconnect keeps the calibrated heading going from where it was.
+  const double before = calibrated.estimate().yaw_rad;
+  calibrated.restart();
+  calibrated.update(sample(7, 0, 0), gyro(42.0));
+  EXPECT_NEAR(calibrated.estimate().yaw_rad, before, 1e-9);
+  calibrated.update(sample(27, 0, 0), gyro(42.0 + 10.2));
+  EXPECT_NEAR(calibrated.estimate().yaw_rad, wrap_angle(before + 10.0 * kPi / 180.0), 1e-9);
+}

@@ -1,7 +1,9 @@
 // Copyright 2026 airpath developers. Apache-2.0.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "airpath_kobuki/odometry_core.hpp"
 #include "airpath_kobuki/sim_core.hpp"
@@ -275,4 +277,177 @@ TEST(SimKobukiCore, reports_the_configured_start_pose_in_map) {
   // 1 s at 0.1 m/s (after 0.1 s latency) along +y.
   EXPECT_NEAR(sim.truth().x_m, 1.0, 1e-9);
   EXPECT_NEAR(sim.truth().y_m, -2.0 + 0.1, 1e-6);
+}
+
+// ---- a robot that differs from the nominal model (kobuki.md §9) ----
+
+TEST(SimKobukiCore, a_larger_left_wheel_travels_further_than_its_encoder_and_curves) {
+  SimKobukiCore::Config c = quiet();
+  c.left_wheel_scale = 1.01;
+  c.initial_left_ticks = 1000;
+  c.initial_right_ticks = 1000;
+  SimKobukiCore sim(c, 0);
+  drive(sim, BaseControl{200, 0}, 0, 2000);
+  drive(sim, BaseControl{0, 0}, 2000, 3000);
+  const Feedback f = decode_packet(sim.step(3020 * kMs));
+  // The encoders count the same wheel travel e on both sides (whole ticks).
+  EXPECT_EQ(f.basic->left_encoder, f.basic->right_encoder);
+  const double e = (f.basic->left_encoder - 1000) * kTickToM;
+  EXPECT_GT(e, 0.39);
+  // Ground: left 1.01 e, right e; centre (1.01 + 1) / 2 e = 1.005 e (one tick of quantisation).
+  EXPECT_NEAR(sim.truth().distance_m, 1.005 * e, 1.005 * kTickToM);
+  // yaw = (right - left) / b = -0.01 e / 0.23: clockwise, about -0.0171 rad for e = 0.393 m.
+  EXPECT_NEAR(sim.truth().yaw_travel_rad, -0.01 * e / kWheelBaseM, 0.01 * kTickToM / kWheelBaseM);
+  EXPECT_LT(sim.truth().y_m, -1e-3);  // curves right: y ~ yaw / 2 * distance = -3.4 mm
+  EXPECT_NEAR(sim.commanded_yaw_rad(), 0.0, 1e-12);
+}
+
+TEST(SimKobukiCore, a_wider_true_track_turns_less_than_commanded) {
+  SimKobukiCore::Config c = quiet();
+  c.limits = {0, 0, 0, 0};
+  c.wheel_lag_s = 0.0;
+  c.latency_s = 0.0;
+  c.wheel_base_m = 0.235;
+  SimKobukiCore sim(c, 0);
+  drive(sim, base_control_from_velocity(0.0, 1.0), 0, 1500);
+  // The firmware turns (0, 1 rad/s) into wheels -+115 mm/s with its 230 mm base, which over a
+  // 235 mm track is 0.230 / 0.235 rad/s: 1.5 s * 230 / 235 = 1.4681 rad.
+  EXPECT_NEAR(sim.commanded_yaw_rad(), 1.5, 1e-9);
+  EXPECT_NEAR(sim.truth().yaw_travel_rad, 1.5 * 0.230 / 0.235, 1e-6);
+  // The gyro sees the true turn.
+  const Feedback f = decode_packet(sim.step(1500 * kMs));
+  EXPECT_NEAR(f.inertial->angle_cdeg, 1.5 * 0.230 / 0.235 * 18000.0 / kPi, 1);
+}
+
+TEST(SimKobukiCore, jittered_dead_times_stay_in_bounds_and_in_order) {
+  SimKobukiCore::Config c = quiet();
+  c.latency_s = 0.1;
+  c.latency_jitter_s = 0.05;
+  c.seed = 7;
+  SimKobukiCore sim(c, 0);
+  // Command k (speed k mm/s) at 20 k ms; the first 1 ms instant it is active tells its delay.
+  const int n = 100;
+  int16_t last_active = 0;
+  int seen = 0;
+  double min_delay = 1.0, max_delay = 0.0;
+  for (int ms = 0; ms < 20 * n + 200; ++ms) {
+    if (ms % 20 == 0 && ms / 20 < n) {
+      sim.receive(encode_command(BaseControl{static_cast<int16_t>(ms / 20 + 1), 0}), ms * kMs);
+    }
+    sim.advance((ms + 1) * kMs);
+    const int16_t k = sim.active_command().speed_mm_s;
+    ASSERT_GE(k, last_active) << "an older command overtook a newer one at " << ms << " ms";
+    if (k != last_active) {
+      // Effective time in [t + 0.05, t + 0.15]: it acts from the first sub-step starting at or
+      // after it, which starts at 'ms'.
+      const double delay = (ms - 20 * (k - 1)) * 1e-3;
+      EXPECT_GE(delay, 0.05 - 1e-9) << "command " << k;
+      EXPECT_LE(delay, 0.151 + 1e-9) << "command " << k;
+      min_delay = std::min(min_delay, delay);
+      max_delay = std::max(max_delay, delay);
+      ++seen;
+    }
+    last_active = k;
+  }
+  EXPECT_EQ(last_active, n);
+  EXPECT_GT(seen, 10);
+  // The delays do scatter (without jitter every one is 0.100 s).
+  std::printf("%d of %d commands seen, delays %.3f..%.3f s\n", seen, n, min_delay, max_delay);
+  EXPECT_GT(max_delay - min_delay, 0.03);
+}
+
+TEST(SimKobukiCore, dead_band_holds_a_slow_wheel) {
+  SimKobukiCore::Config c = quiet();
+  c.dead_band_m_s = 0.05;
+  c.initial_left_ticks = 1000;
+  c.initial_right_ticks = 1000;
+  SimKobukiCore sim(c, 0);
+  // (200, 156): the firmware's inner (left) wheel is 200 * 41 / 271 = 30 mm/s, the outer 200.
+  ASSERT_EQ(firmware_wheel_speeds(BaseControl{200, 156}).left_mm_s, 30);
+  drive(sim, BaseControl{200, 156}, 0, 2000);
+  const Feedback f = decode_packet(sim.step(2020 * kMs));
+  EXPECT_EQ(f.basic->left_encoder, 1000);
+  EXPECT_EQ(sim.truth().left_wheel_m_s, 0.0);
+  EXPECT_NEAR(sim.truth().right_wheel_m_s, 0.2, 1e-6);
+  // Without the dead band the left wheel turns 30 mm/s: 1.9 s after the dead time ~ 0.05 m.
+  SimKobukiCore free_wheel(quiet(), 0);
+  drive(free_wheel, BaseControl{200, 156}, 0, 2000);
+  EXPECT_NEAR(free_wheel.truth().left_wheel_m_s, 0.03, 1e-6);
+  // A straight command below the band moves nothing, though it was commanded.
+  SimKobukiCore slow(c, 0);
+  drive(slow, BaseControl{40, 0}, 0, 2000);
+  EXPECT_EQ(slow.truth().distance_m, 0.0);
+  EXPECT_NEAR(slow.commanded_distance_m(), 0.04 * 1.9, 1e-9);  // 40 mm/s after the 0.1 s dead time
+}
+
+TEST(SimKobukiCore, gyro_scale_over_reads_angle_rate_and_raw_samples) {
+  SimKobukiCore::Config c = quiet();
+  c.limits = {0, 0, 0, 0};
+  c.wheel_lag_s = 0.0;
+  c.latency_s = 0.0;
+  c.gyro_scale = 1.02;
+  SimKobukiCore sim(c, 0);
+  drive(sim, base_control_from_velocity(0.0, 1.0), 0, 1500);
+  const Feedback f = decode_packet(sim.step(1500 * kMs));
+  EXPECT_NEAR(sim.truth().yaw_travel_rad, 1.5, 1e-6);  // the robot turns as commanded
+  // 2 % more than in spin_in_place_turns_at_one_radian_per_second: 1.5 rad = 8594 -> 8766
+  // cdeg, 1 rad/s = 5730 -> 5844 cdeg/s, 6548 -> 6679 digits of 0.00875 deg/s.
+  const double deg = 180.0 / kPi;
+  EXPECT_NEAR(f.inertial->angle_cdeg, 1.02 * 1.5 * deg * 100.0, 1);
+  EXPECT_NEAR(f.inertial->angle_rate_cdeg_s, 1.02 * deg * 100.0, 1);
+  EXPECT_NEAR(f.raw_gyro->samples[0][2], 1.02 * deg / kRawGyroDegSPerDigit, 1);
+}
+
+TEST(SimKobukiCore, odometry_with_the_matching_constants_recovers_the_truth) {
+  SimKobukiCore::Config c = quiet();
+  c.left_wheel_scale = 1.01;
+  c.right_wheel_scale = 0.995;
+  c.wheel_base_m = 0.235;
+  c.gyro_scale = 1.02;
+  c.gyro_initial_angle_deg = -150.0;
+  SimKobukiCore sim(c, 0);
+  // The driver's odometry, nominal and calibrated, with the gyro heading and with the encoders'.
+  auto odometry = [&](bool calibrated, bool use_gyro) {
+    OdometryCore::Config o{kWheelBaseM, kTickToM, use_gyro};
+    if (calibrated) {
+      o = {c.wheel_base_m, kTickToM, use_gyro, c.left_wheel_scale, c.right_wheel_scale,
+           c.gyro_scale};
+    }
+    return OdometryCore(o);
+  };
+  OdometryCore odos[] = {odometry(false, true), odometry(false, false), odometry(true, true),
+                         odometry(true, false)};
+  // A left arc (0.15 m/s, 0.55 rad/s for 3 s: 1.65 rad, 0.45 m), 0.4 m straight, a stop.
+  for (int t = 0; t < 6000; t += 20) {
+    const Velocity cmd = t < 3000 ? Velocity{0.15, 0.55} : (t < 5000 ? Velocity{0.2, 0.0}
+                                                                        : Velocity{});
+    sim.receive(encode_command(base_control_from_velocity(cmd.v_m_s, cmd.w_rad_s)), t * kMs);
+    const Feedback f = decode_packet(sim.step((t + 20) * kMs));
+    for (OdometryCore& odo : odos) odo.update(*f.basic, f.inertial);
+  }
+  const SimTruth& s = sim.truth();
+  auto position_error = [&](const OdometryCore& odo) {
+    return std::hypot(odo.estimate().x_m - s.x_m, odo.estimate().y_m - s.y_m);
+  };
+  auto heading_error = [&](const OdometryCore& odo) {
+    return std::abs(wrap_angle(odo.estimate().yaw_rad - s.yaw_rad));
+  };
+  for (int k = 0; k < 4; ++k) {
+    std::printf("odometry %s %s: distance %+.5f m, position %.5f m, heading %.5f rad\n",
+                k < 2 ? "nominal" : "calibrated", k % 2 == 0 ? "gyro" : "encoders",
+                odos[k].estimate().distance_m - s.distance_m, position_error(odos[k]),
+                heading_error(odos[k]));
+  }
+  for (int k = 2; k < 4; ++k) {
+    // Within encoder and gyro quantisation (0.085 mm, 0.01 deg) of the truth.
+    EXPECT_NEAR(odos[k].estimate().distance_m, s.distance_m, 2e-4) << k;
+    EXPECT_LT(position_error(odos[k]), 5e-4) << k;
+    EXPECT_LT(heading_error(odos[k]), 1e-3) << k;
+  }
+  // The nominal constants miss: the gyro reads 2 % more of the turns, the encoders' heading
+  // sees 235 / 230 of them and the 0.25 % longer ground path is missing.
+  for (int k = 0; k < 2; ++k) {
+    EXPECT_GT(position_error(odos[k]), 1e-2) << k;
+    EXPECT_GT(heading_error(odos[k]), 2e-2) << k;
+  }
 }

@@ -43,6 +43,9 @@ class KobukiDriver : public core::Component {
     uint32_t require_firmware_major = 1;
     bool use_gyro_heading = true;
     double wheel_base_m = kWheelBaseM;
+    double left_wheel_scale = 1.0;
+    double right_wheel_scale = 1.0;
+    double gyro_scale = 1.0;
     bool block_forward_on_bumper_or_cliff = true;
     bool stop_on_wheel_drop = true;
     double state_period_s = 1.0;
@@ -68,6 +71,12 @@ class KobukiDriver : public core::Component {
         "refuse to drive unless the firmware major version is this (0: any)");
       a("use_gyro_heading", use_gyro_heading, "", "heading from the gyro (else from the encoders)");
       a("wheel_base_m", wheel_base_m, "m", "distance between the wheels");
+      a("left_wheel_scale", left_wheel_scale, "",
+        "odometry travel of the left wheel over its encoder travel (calibration, 0.5..1.5)");
+      a("right_wheel_scale", right_wheel_scale, "",
+        "odometry travel of the right wheel over its encoder travel (calibration, 0.5..1.5)");
+      a("gyro_scale", gyro_scale, "",
+        "gyro reading over the true yaw rate: gyro angles and rates are divided by it (0.5..1.5)");
       a("block_forward_on_bumper_or_cliff", block_forward_on_bumper_or_cliff, "",
         "refuse forward motion while a bumper or cliff sensor fires");
       a("stop_on_wheel_drop", stop_on_wheel_drop, "", "refuse all motion while a wheel is dropped");

@@ -18,8 +18,8 @@ struct OdometryEstimate {
   double w_rad_s = 0.0;           ///< gyro rate (default) or from the encoders
   double left_wheel_m_s = 0.0;
   double right_wheel_m_s = 0.0;
-  double gyro_heading_rad = 0.0;  ///< gyro angle minus the offset taken at start, wrapped
-  double gyro_rate_rad_s = 0.0;
+  double gyro_heading_rad = 0.0;  ///< gyro angle turned since the start / gyro_scale, wrapped
+  double gyro_rate_rad_s = 0.0;   ///< gyro rate reading / gyro_scale
   double distance_m = 0.0;        ///< path length driven (sum of |ds|)
   uint64_t updates = 0;           ///< samples integrated (the first one after start only primes)
 };
@@ -30,6 +30,11 @@ struct OdometryEstimate {
 /// dt from the firmware stamp; the gyro offset is the first reading. The position uses the
 /// mid-point heading of each step (exact for arcs to second order), where kobuki_ros projects
 /// along the previous heading.
+///
+/// Calibration constants, with the meaning of SimKobukiCore's parameters of the same names so
+/// that estimates can be written straight into them: the travel of a wheel is its
+/// '*_wheel_scale' x its encoder travel; the gyro reads 'gyro_scale' x the true yaw rate, so
+/// heading increments and rates are divided by it. The defaults (1) are the nominal model.
 class OdometryCore {
  public:
   struct Config {
@@ -37,6 +42,9 @@ class OdometryCore {
     double tick_to_m = kTickToM;
     /// Heading and yaw rate from the gyro (true), or from the encoder difference.
     bool use_gyro_heading = true;
+    double left_wheel_scale = 1.0;   ///< left wheel ground travel / encoder travel
+    double right_wheel_scale = 1.0;  ///< right wheel ground travel / encoder travel
+    double gyro_scale = 1.0;         ///< gyro reading / true yaw rate
   };
 
   OdometryCore() : OdometryCore(Config{}) {}
@@ -66,6 +74,8 @@ class OdometryCore {
   uint16_t last_right_ = 0;
   uint16_t last_stamp_ms_ = 0;
   double gyro_offset_rad_ = 0.0;
+  double last_gyro_raw_rad_ = 0.0;
+  double gyro_turned_rad_ = 0.0;  ///< raw angle turned since the offset was taken, unwrapped
 };
 
 /// Wraps 'a' to [-pi, pi).

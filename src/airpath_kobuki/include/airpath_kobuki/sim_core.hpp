@@ -28,13 +28,24 @@ struct SimTruth {
 
 /// A Kobuki as seen from its serial port, without I/O: commands in, feedback packets out.
 ///
-/// Pipeline per 1 ms sub-step (kobuki.md §2.2, §4, §8): BaseControl as the firmware reads it
-/// (integer mm/s, h = 115 mm) -> actuator dead time ('latency_s') -> acceleration limits on
-/// (v, w) -> first-order lag per wheel ('wheel_lag_s') -> wheel speed saturation -> optional
-/// slip (the ground moves less than the wheels) -> exact arc integration. Encoders count wheel
-/// travel at 11724.4 ticks/m as u16; the gyro angle integrates the true rate plus a random-walk
-/// bias, its rate reading adds white noise. Requests (version, unique id, gains) are answered
-/// in the next feedback packet. The firmware keeps the last command unless 'watchdog_s' > 0.
+/// A BaseControl received at t takes effect at t + 'latency_s' + u, u uniform in
+/// [-'latency_jitter_s', +'latency_jitter_s'] from the seeded RNG, but never before the previous
+/// command's effective time (commands do not overtake each other). Then, per 1 ms sub-step
+/// (kobuki.md §2.2, §4, §8, §9):
+///  1. the command in force as the firmware reads it: integer wheel speeds with its nominal
+///     h = 115 mm (this is what 'commanded_distance_m' and 'commanded_yaw_rad' integrate, in
+///     the nominal 230 mm model);
+///  2. acceleration limits on (v, w), back into wheel speed commands with the nominal base;
+///  3. dead band: a wheel commanded slower than 'dead_band_m_s' gets zero (static friction);
+///  4. first-order lag per wheel ('wheel_lag_s'), then saturation at 'max_wheel_m_s': the wheel
+///     speeds the encoders count, 11724.4 ticks/m as u16, quantised down to whole ticks;
+///  5. ground speed of each wheel = its '*_wheel_scale' x (1 - 'slip_fraction') x wheel speed;
+///  6. exact arc integration with the TRUE track 'wheel_base_m' (w = (right - left) / track).
+/// With the defaults (scales 1, track 230 mm, no dead band, no jitter) the robot is the nominal
+/// model the follower predicts with. The gyro angle integrates 'gyro_scale' x the true rate plus
+/// a random-walk bias; its rate readings (inertial and raw samples) add white noise. Requests
+/// (version, unique id, gains) are answered in the next feedback packet. The firmware keeps
+/// the last command unless 'watchdog_s' > 0.
 class SimKobukiCore {
  public:
   struct Config {
@@ -60,6 +71,12 @@ class SimKobukiCore {
     UniqueId unique_id{97713968u, 842422349u, 1361404194u};
     uint32_t seed = 1;
     double substep_s = 0.001;
+    double latency_jitter_s = 0.0;    ///< dead time spread, s (uniform +-; < latency_s)
+    double left_wheel_scale = 1.0;    ///< ground travel of the left wheel / its encoder travel
+    double right_wheel_scale = 1.0;   ///< ground travel of the right wheel / its encoder travel
+    double wheel_base_m = kWheelBaseM;  ///< true track of the kinematics (firmware: 230 mm)
+    double dead_band_m_s = 0.0;       ///< commanded wheel speeds below this do not turn it
+    double gyro_scale = 1.0;          ///< gyro reading / true yaw rate
   };
 
   /// A robot switched on at 'start_ns' (clock time).
@@ -78,8 +95,9 @@ class SimKobukiCore {
   const SimTruth& truth() const noexcept { return truth_; }
   /// The command in force (after the dead time).
   const BaseControl& active_command() const noexcept { return active_; }
-  /// Integral of the commanded (v, w) after the dead time and before limits, lag and
-  /// saturation: where the robot would get with infinite acceleration.
+  /// Integral of the commanded (v, w) after the dead time and before limits, dead band, lag,
+  /// saturation, wheel scales, slip and the true track: where the nominal robot would get with
+  /// infinite acceleration.
   double commanded_distance_m() const noexcept { return commanded_distance_m_; }
   double commanded_yaw_rad() const noexcept { return commanded_yaw_rad_; }
   /// Time during which a non-zero command was in force, s.
@@ -106,6 +124,7 @@ class SimKobukiCore {
   Config config_;
   std::mt19937 rng_;
   std::normal_distribution<double> normal_{0.0, 1.0};
+  std::uniform_real_distribution<double> jitter_;
   PacketFinder finder_;
   std::vector<Command> decoded_;
 
@@ -114,6 +133,7 @@ class SimKobukiCore {
     BaseControl command;
   };
   std::deque<Pending> pending_;
+  int64_t last_effective_ns_;      ///< of the last command received
   BaseControl active_;
   int64_t last_command_ns_;
   bool watchdog_tripped_ = false;

@@ -31,6 +31,7 @@ class SimKobuki : public core::Component {
     double y_m = 0.0;
     double yaw_rad = 0.0;
     double latency_s = 0.1;
+    double latency_jitter_s = 0.0;
     double wheel_lag_s = 0.04;
     double max_wheel_m_s = kMaxSpeedMS;
     double linear_accel_m_s2 = 0.5;
@@ -38,6 +39,11 @@ class SimKobuki : public core::Component {
     double angular_accel_rad_s2 = 3.5;
     double angular_decel_rad_s2 = 4.2;
     double slip_fraction = 0.0;
+    double left_wheel_scale = 1.0;
+    double right_wheel_scale = 1.0;
+    double wheel_base_m = kWheelBaseM;
+    double dead_band_m_s = 0.0;
+    double gyro_scale = 1.0;
     double gyro_noise_deg_s = 0.05;
     double gyro_bias_deg_s = 0.0;
     double gyro_bias_walk_deg_s_per_sqrt_s = 0.002;
@@ -63,6 +69,8 @@ class SimKobuki : public core::Component {
       a("y_m", y_m, "m", "initial position in map");
       a("yaw_rad", yaw_rad, "rad", "initial heading in map");
       a("latency_s", latency_s, "s", "actuator dead time from command to wheels");
+      a("latency_jitter_s", latency_jitter_s, "s",
+        "each command's dead time is latency_s + uniform(-this, +this), in order (0..latency_s)");
       a("wheel_lag_s", wheel_lag_s, "s", "first-order time constant of each wheel (0: none)");
       a("max_wheel_m_s", max_wheel_m_s, "m/s", "wheel speed saturation");
       a("linear_accel_m_s2", linear_accel_m_s2, "m/s^2", "speeding-up limit (0: none)");
@@ -70,6 +78,15 @@ class SimKobuki : public core::Component {
       a("angular_accel_rad_s2", angular_accel_rad_s2, "rad/s^2", "yaw acceleration limit (0: none)");
       a("angular_decel_rad_s2", angular_decel_rad_s2, "rad/s^2", "yaw braking limit (0: none)");
       a("slip_fraction", slip_fraction, "", "ground moves this fraction less than the wheels");
+      a("left_wheel_scale", left_wheel_scale, "",
+        "true ground travel of the left wheel over its encoder travel (0.5..1.5)");
+      a("right_wheel_scale", right_wheel_scale, "",
+        "true ground travel of the right wheel over its encoder travel (0.5..1.5)");
+      a("wheel_base_m", wheel_base_m, "m",
+        "true track of the kinematics; the firmware still converts commands with 0.230");
+      a("dead_band_m_s", dead_band_m_s, "m/s",
+        "a wheel commanded slower than this does not turn (0..0.2; an assumption, no source)");
+      a("gyro_scale", gyro_scale, "", "gyro reading over the true yaw rate (0.5..1.5)");
       a("gyro_noise_deg_s", gyro_noise_deg_s, "deg/s", "white noise of gyro rate readings, 1 sigma");
       a("gyro_bias_deg_s", gyro_bias_deg_s, "deg/s", "initial gyro rate bias");
       a("gyro_bias_walk_deg_s_per_sqrt_s", gyro_bias_walk_deg_s_per_sqrt_s, "deg/s/sqrt(s)",
