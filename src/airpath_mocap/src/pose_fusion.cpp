@@ -13,6 +13,9 @@ void PoseFusion::Config::validate() const {
   AIRPATH_CONFIG_CHECK(std::isfinite(body_to_base_x_m) && std::isfinite(body_to_base_y_m) &&
                            std::isfinite(body_to_base_yaw_rad),
                        "body_to_base_* must be finite");
+  // Beyond half a second it is a clock error, not a latency (and odometry keeps 2 s).
+  AIRPATH_CONFIG_CHECK(std::isfinite(mocap_latency_s) && std::abs(mocap_latency_s) <= 0.5,
+                       "mocap_latency_s must be within +-0.5 s");
   AIRPATH_CONFIG_CHECK(
       heading_gate_rad > 0 && heading_gate_rad < 3.0,
       "heading_gate_rad must be in (0, 3) rad: a 180 deg flip has to fall outside it");
@@ -42,6 +45,7 @@ void PoseFusion::configure(core::Context& ctx) {
   PoseFilterConfig f;
   f.body_to_base = {config_.body_to_base_x_m, config_.body_to_base_y_m,
                     config_.body_to_base_yaw_rad};
+  f.mocap_latency_s = config_.mocap_latency_s;
   f.heading_gate_rad = config_.heading_gate_rad;
   f.position_gate_m = config_.position_gate_m;
   f.mocap_sigma_m = config_.mocap_sigma_m;

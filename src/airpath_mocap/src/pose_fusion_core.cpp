@@ -148,8 +148,9 @@ MocapVerdict PoseFilter::consider_initialisation(const Candidate& c, PoseEstimat
   return MocapVerdict::kInitialising;
 }
 
-MocapVerdict PoseFilter::add_mocap(int64_t stamp, const Vec3& position_m, const Quat& q,
+MocapVerdict PoseFilter::add_mocap(int64_t stamped, const Vec3& position_m, const Quat& q,
                                    PoseEstimate& out) {
+  const int64_t stamp = stamped - ns(config_.mocap_latency_s);  // the pose is older than that
   Candidate c{stamp, base_from_body(position_m, q), odometry_.at(stamp, config_.odometry_stale_s)};
   if (initialised_ && stamp <= last_update_ns_) {
     ++counters_.rejected_old;

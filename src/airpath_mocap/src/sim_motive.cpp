@@ -49,6 +49,21 @@ void SimMotive::Config::validate() const {
   AIRPATH_CONFIG_CHECK(
       position_noise_m >= 0 && orientation_noise_rad >= 0 && latency_s >= 0 && latency_s < 1.0,
       "noise must be >= 0 and latency_s in [0, 1) s");
+  AIRPATH_CONFIG_CHECK(latency_jitter_s >= 0 && latency_jitter_s <= latency_s &&
+                           latency_jitter_s < 0.5 / rate_hz,
+                       "latency_jitter_s must be in [0, latency_s] and below half a frame period "
+                       "(0.5 / rate_hz s), so that frames stay in order");
+  AIRPATH_CONFIG_CHECK(unreported_latency_s >= 0 && unreported_latency_s < 1.0,
+                       "unreported_latency_s must be in [0, 1) s");
+  AIRPATH_CONFIG_CHECK(std::isfinite(body_to_base_x_m) && std::isfinite(body_to_base_y_m) &&
+                           std::isfinite(body_to_base_yaw_rad),
+                       "body_to_base_* must be finite");
+  // A wand length error of a few per mille at most; 0.9-1.1 leaves room and rejects a unit
+  // mistake (e.g. 1000 for mm).
+  AIRPATH_CONFIG_CHECK(volume_scale >= 0.9 && volume_scale <= 1.1,
+                       "volume_scale must be 0.9-1.1 (1.0005 is a 0.05 % wand length error)");
+  AIRPATH_CONFIG_CHECK(std::isfinite(volume_yaw_rad) && std::abs(volume_yaw_rad) <= 0.5,
+                       "volume_yaw_rad must be within +-0.5 rad (a misaligned calibration square)");
   AIRPATH_CONFIG_CHECK(tracking_loss_rate_hz >= 0 && tracking_loss_s >= 0 && dropout_s >= 0 &&
                            dropout_start_s >= 0 && dropout_every_s >= 0,
                        "fault rates and durations must be >= 0");
@@ -99,6 +114,12 @@ void SimMotive::configure(core::Context& ctx) {
   s.position_noise_m = config_.position_noise_m;
   s.orientation_noise_rad = config_.orientation_noise_rad;
   s.latency_s = config_.latency_s;
+  s.latency_jitter_s = config_.latency_jitter_s;
+  s.unreported_latency_s = config_.unreported_latency_s;
+  s.body_to_base = {config_.body_to_base_x_m, config_.body_to_base_y_m,
+                    config_.body_to_base_yaw_rad};
+  s.volume_scale = config_.volume_scale;
+  s.volume_yaw_rad = config_.volume_yaw_rad;
   s.tracking_loss_rate_hz = config_.tracking_loss_rate_hz;
   s.tracking_loss_s = config_.tracking_loss_s;
   s.dropout_s = config_.dropout_s;

@@ -28,6 +28,10 @@ Vec3 add(const Vec3& a, const Vec3& b) {
   return {a[0] + b[0], a[1] + b[1], a[2] + b[2]};
 }
 
+Vec3 scaled(const Vec3& v, double k) {
+  return {k * v[0], k * v[1], k * v[2]};
+}
+
 bool iequals(std::string_view a, std::string_view b) {
   return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), [](char x, char y) {
            return std::tolower(static_cast<unsigned char>(x)) ==
@@ -131,7 +135,6 @@ uint64_t MotiveSimulator::ticks(int64_t t) const {
 bool MotiveSimulator::make_frame(uint64_t k, int64_t transmit_ns, natnet::FrameOfData& f) {
   const SimMotiveSettings& s = settings_;
   const int64_t due = due_ns(k);
-  const int64_t exposure = due - ns(s.latency_s);
   // The dropout clock: from the start, or from the robot's first motion (none before it).
   const std::optional<int64_t> origin =
       s.dropout_from_motion ? first_motion_ns_ : std::optional<int64_t>(start_ns_);
@@ -147,17 +150,31 @@ bool MotiveSimulator::make_frame(uint64_t k, int64_t transmit_ns, natnet::FrameO
     }
   }
 
+  // Frames leave on the frame-rate schedule (a late tick sends them late, and the transmit
+  // stamp says so); the delay from exposure to sending is latency_s plus this frame's jitter,
+  // so the jitter moves the exposure, and the frames stay in order (validate: jitter below half
+  // a period). Motive's own clock ends at its transmit stamp, 'unreported_latency_s' before
+  // the datagram really leaves: every camera stamp is that much earlier than the truth would say.
+  const double jitter_s =
+      s.latency_jitter_s > 0.0 ? s.latency_jitter_s * (2.0 * uniform_(rng_) - 1.0) : 0.0;
+  const double delay_s = s.latency_s + jitter_s;
+  const int64_t exposure = due - ns(s.unreported_latency_s + delay_s);
   f = natnet::FrameOfData{};
   f.frame_number = kFirstFrameNumber + static_cast<int32_t>(k);
   // Motive: timestamp = frame number / frame rate exactly (natnet.md §5).
   f.timestamp_s = static_cast<double>(f.frame_number) / s.rate_hz;
   f.legacy_latency = static_cast<float>(f.timestamp_s);  // what 2.7/2.9 captures carry there
-  const double software_s = std::min(0.0008, 0.2 * s.latency_s);
+  const double software_s = std::min(0.0008, 0.2 * delay_s);
   f.camera_mid_exposure_ticks = ticks(exposure);
-  f.camera_data_received_ticks = ticks(due - ns(software_s));
-  f.transmit_ticks = ticks(transmit_ns);
+  f.camera_data_received_ticks = ticks(due - ns(s.unreported_latency_s + software_s));
+  f.transmit_ticks = ticks(transmit_ns - ns(s.unreported_latency_s));
 
   std::optional<Pose2> truth = truth_.at(exposure, ns(s.ground_truth_timeout_s));
+  if (truth) {
+    // Motive streams the rigid body's pivot, not base_link: body = base ⊕ body_to_base⁻¹, the
+    // inverse of PoseFilter::base_from_body.
+    truth = compose(*truth, inverse(s.body_to_base));
+  }
   bool tracked = truth.has_value();
   if (tracked) {
     if (exposure < loss_until_ns_) {
@@ -203,8 +220,10 @@ void MotiveSimulator::add_body(natnet::FrameOfData& f, int32_t id, const Pose2& 
                                bool tracked) {
   const SimMotiveSettings& s = settings_;
   const bool main = id == s.rigid_body_id;
-  Vec3 p_map{pose.x_m, pose.y_m, s.body_height_m};
-  Quat q_map = quat_from_yaw(pose.yaw_rad);
+  // As the volume measures it: the rigid body's definition was made in the same volume, so
+  // its markers are scaled too, and the ground plane's turn adds to the heading.
+  Vec3 p_map = measured({pose.x_m, pose.y_m, s.body_height_m});
+  Quat q_map = quat_from_yaw(pose.yaw_rad + s.volume_yaw_rad);
   if (tracked) {
     for (auto& c : p_map) {
       c += s.position_noise_m * unit_(rng_);
@@ -223,7 +242,7 @@ void MotiveSimulator::add_body(natnet::FrameOfData& f, int32_t id, const Pose2& 
 
   std::vector<natnet::Vec3f> markers;
   for (size_t i = 0; i < s.markers_m.size(); ++i) {
-    Vec3 m = add(p_map, rotate(q_map, s.markers_m[i]));
+    Vec3 m = add(p_map, rotate(q_map, scaled(s.markers_m[i], s.volume_scale)));
     if (tracked) {
       for (auto& c : m) {
         c += s.position_noise_m * unit_(rng_);
@@ -253,6 +272,11 @@ void MotiveSimulator::add_body(natnet::FrameOfData& f, int32_t id, const Pose2& 
     lm.params = 0x04 | 0x08;  // model solved, has model
     lm.residual_m = static_cast<float>(s.position_noise_m);
   }
+}
+
+Vec3 MotiveSimulator::measured(const Vec3& p) const {
+  const double c = std::cos(settings_.volume_yaw_rad), sn = std::sin(settings_.volume_yaw_rad);
+  return scaled({c * p[0] - sn * p[1], sn * p[0] + c * p[1], p[2]}, settings_.volume_scale);
 }
 
 natnet::ServerInfo MotiveSimulator::server_info() const {
@@ -287,7 +311,7 @@ natnet::ModelDefinitions MotiveSimulator::model_definitions() const {
     rb.name = name;
     rb.id = id;
     for (size_t i = 0; i < s.markers_m.size(); ++i) {
-      rb.marker_positions_m.push_back(to_f(s.axes.invert(s.markers_m[i])));
+      rb.marker_positions_m.push_back(to_f(s.axes.invert(scaled(s.markers_m[i], s.volume_scale))));
       rb.marker_required_labels.push_back(0);
       rb.marker_names.push_back("Marker" + std::to_string(i + 1));
     }

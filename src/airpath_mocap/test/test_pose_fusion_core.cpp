@@ -380,6 +380,91 @@ TEST(PoseFilter, a_late_mocap_sample_is_compared_with_odometry_of_its_own_time) 
   EXPECT_NEAR(now->pose.x_m, c.at(3.0).x_m, 1e-3);
 }
 
+TEST(PoseFilter, mocap_latency_s_shifts_the_stamps_to_the_exposure) {
+  mocap::PoseFilterConfig c;
+  c.mocap_latency_s = 0.030;
+  c.init_samples = 1;
+  mocap::PoseFilter filter(c);
+  PoseEstimate out;
+  ASSERT_EQ(filter.add_mocap(1000 * kMs, {1, 2, 0}, mocap::quat_from_yaw(0.5), out),
+            MocapVerdict::kAccepted);
+  EXPECT_EQ(out.stamp_ns, 970 * kMs);
+  EXPECT_EQ(filter.last_mocap_ns(), 970 * kMs);
+  // A sample stamped 20 ms later was exposed 20 ms later: newer, accepted, shifted alike.
+  ASSERT_EQ(filter.add_mocap(1020 * kMs, {1, 2, 0}, mocap::quat_from_yaw(0.5), out),
+            MocapVerdict::kAccepted);
+  EXPECT_EQ(out.stamp_ns, 990 * kMs);
+}
+
+TEST(PoseFilter, mocap_latency_s_corrects_a_latency_the_stamps_do_not_show) {
+  // Mocap stamped 30 ms after its exposure (arrival, say): compared with the odometry of the
+  // stamp, the pose lags 9 mm at 0.3 m/s; with mocap_latency_s = 30 ms it is exact.
+  const airpath::mocap::test::Circle c;
+  const auto worst_error = [&](double mocap_latency_s) {
+    mocap::PoseFilterConfig config;
+    config.mocap_latency_s = mocap_latency_s;
+    mocap::PoseFilter filter(config);
+    PoseEstimate out;
+    double worst = 0.0;
+    for (int64_t ms = 0; ms <= 3000; ms += 2) {
+      const int64_t t = ms * kMs;
+      if (ms % 20 == 0) {
+        filter.add_odometry({t, c.at(1e-3 * ms), c.speed_m_s, c.w_rad_s()});  // odom = map
+      }
+      if (ms % 8 == 0 && ms >= 40) {
+        const Pose2 p = c.at(1e-3 * static_cast<double>(ms - 30));  // exposed 30 ms ago
+        if (filter.add_mocap(t, {p.x_m, p.y_m, 0}, mocap::quat_from_yaw(p.yaw_rad), out) ==
+                MocapVerdict::kAccepted &&
+            ms > 500) {
+          const Pose2 truth = c.at(sec(out.stamp_ns));
+          worst = std::max(worst, std::hypot(out.pose.x_m - truth.x_m, out.pose.y_m - truth.y_m));
+        }
+      }
+    }
+    return worst;
+  };
+  EXPECT_LT(worst_error(0.030), 1e-4);
+  EXPECT_GT(worst_error(0.0), 3e-3);
+}
+
+// End to end without sockets: a simulated Motive whose network adds 20 ms that NatNet does not
+// report. The client's stamps are 20 ms late; mocap_latency_s = 20 ms puts them right.
+TEST(PoseFilter, mocap_latency_s_removes_the_unreported_latency_of_the_simulated_motive) {
+  const auto worst_error = [](double mocap_latency_s) {
+    mocap::SimMotiveSettings s;
+    s.unreported_latency_s = 0.020;
+    s.latency_jitter_s = 0.002;
+    s.tracking_loss_rate_hz = 0.0;
+    World world(120.0, s);
+    mocap::PoseFilterConfig c;
+    c.mocap_latency_s = mocap_latency_s;
+    mocap::PoseFilter filter(c);
+    Errors err;
+    double stamp_error_s = 0.0;
+    for (const auto& e : world.run_until(6'000 * kMs)) {
+      if (e.is_odometry) {
+        filter.add_odometry(e.odometry);
+        continue;
+      }
+      PoseEstimate out;
+      if (filter.add_mocap(e.body.exposure_ns, vec(e.body), e.body.orientation_xyzw, out) ==
+              MocapVerdict::kAccepted &&
+          out.stamp_ns > 1'000 * kMs) {
+        err.add(out, world.truth(out.stamp_ns));
+      }
+      // The client subtracts the jittered latency Motive reports: only the 20 ms remain.
+      stamp_error_s = std::max(stamp_error_s, sec(e.body.arrival_ns - e.body.exposure_ns));
+    }
+    EXPECT_GT(err.outputs, 500u);
+    EXPECT_LT(stamp_error_s, 0.007 + 1e-6);  // latency_s + jitter, never the unreported 20 ms
+    std::printf("mocap_latency_s %.3f: max error %.2f mm\n", mocap_latency_s,
+                1e3 * err.max_position_m);
+    return err.max_position_m;
+  };
+  EXPECT_LT(worst_error(0.020), 0.001);  // measured 0.29 mm
+  EXPECT_GT(worst_error(0.0), 0.004);    // measured 6.1 mm: 20 ms at 0.3 m/s
+}
+
 TEST(OdometryAligner, continues_from_the_fused_pose_and_grows_its_covariance) {
   mocap::OdometryAligner a({});
   // Before alignment: odometry through the initial correction (identity).

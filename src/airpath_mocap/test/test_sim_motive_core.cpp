@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "airpath_mocap/pose_fusion_core.hpp"
 #include "airpath_mocap/sim_motive_core.hpp"
 
 namespace mocap = airpath::mocap;
@@ -20,14 +21,24 @@ mocap::SimMotiveSettings quiet() {
   return s;
 }
 
-// The map pose of rigid body 1 as the client would read it.
-mocap::Pose2 body_pose(const natnet::FrameOfData& f, const mocap::AxisMap& axes = {}) {
+// The map position and orientation of rigid body 1 as the client would read them.
+mocap::Vec3 body_position(const natnet::FrameOfData& f, const mocap::AxisMap& axes = {}) {
   const auto& rb = f.rigid_bodies.at(0);
-  const mocap::Vec3 p =
-      axes.apply(mocap::Vec3{rb.position_m[0], rb.position_m[1], rb.position_m[2]});
-  const mocap::Quat q = axes.apply(mocap::Quat{rb.orientation_xyzw[0], rb.orientation_xyzw[1],
-                                               rb.orientation_xyzw[2], rb.orientation_xyzw[3]});
-  return {p[0], p[1], mocap::yaw_of(q)};
+  return axes.apply(mocap::Vec3{rb.position_m[0], rb.position_m[1], rb.position_m[2]});
+}
+mocap::Quat body_orientation(const natnet::FrameOfData& f, const mocap::AxisMap& axes = {}) {
+  const auto& rb = f.rigid_bodies.at(0);
+  return axes.apply(mocap::Quat{rb.orientation_xyzw[0], rb.orientation_xyzw[1],
+                                rb.orientation_xyzw[2], rb.orientation_xyzw[3]});
+}
+mocap::Pose2 body_pose(const natnet::FrameOfData& f, const mocap::AxisMap& axes = {}) {
+  const mocap::Vec3 p = body_position(f, axes);
+  return {p[0], p[1], mocap::yaw_of(body_orientation(f, axes))};
+}
+
+// Seconds since the simulator's start (its clock starts at one second of ticks).
+double seconds_at(uint64_t ticks, const mocap::SimMotiveSettings& s) {
+  return static_cast<double>(ticks) / static_cast<double>(s.clock_frequency_hz) - 1.0;
 }
 
 }  // namespace
@@ -250,4 +261,126 @@ TEST(LeaderPose, a_line_stops_after_its_length) {
   EXPECT_NEAR(mocap::leader_pose(l, 1.0).y_m, 0.5, 1e-12);
   EXPECT_NEAR(mocap::leader_pose(l, 10.0).y_m, 1.0, 1e-12);
   EXPECT_NEAR(mocap::leader_pose(l, 10.0).x_m, 0.0, 1e-12);
+}
+
+// The streamed rigid body is ground truth ⊕ body_to_base⁻¹: PoseFusion's transform with the same
+// offsets gives base_link back within float precision, with zero offsets it does not.
+TEST(MotiveSimulator, body_to_base_offsets_are_recovered_by_pose_fusion_with_the_same_offsets) {
+  mocap::SimMotiveSettings s = quiet();
+  s.body_to_base = {-0.08, 0.03, 0.2};  // the markers' centroid 8 cm ahead of the axle, turned
+  mocap::MotiveSimulator sim(s, 0);
+  mocap::PoseFilterConfig same;
+  same.body_to_base = s.body_to_base;
+  const mocap::PoseFilter fusion(same);
+  const mocap::PoseFilter nominal({});
+  // base_link drives a line and turns: linear in time, so the interpolated truth is exact.
+  const auto truth = [](int64_t t) {
+    const double ts = 1e-9 * static_cast<double>(t);
+    return mocap::Pose2{1.5 - 0.3 * ts, -0.5 + 0.2 * ts, mocap::wrap_angle(-2.5 + 1.1 * ts)};
+  };
+  natnet::FrameOfData f;
+  double worst_m = 0.0;
+  double worst_rad = 0.0;
+  double nominal_best_m = 1.0;
+  sim.add_ground_truth(0, truth(0), 0.36, 1.1);
+  for (uint64_t k = 1; k < 600; ++k) {  // 5 s: headings from -2.5 rad round to +3 rad
+    sim.add_ground_truth(sim.due_ns(k), truth(sim.due_ns(k)), 0.36, 1.1);
+    ASSERT_TRUE(sim.make_frame(k, sim.due_ns(k), f));
+    const mocap::Pose2 want =
+        truth(static_cast<int64_t>(std::llround(1e9 * seconds_at(f.camera_mid_exposure_ticks, s))));
+    const mocap::Pose2 got = fusion.base_from_body(body_position(f), body_orientation(f));
+    worst_m = std::max(worst_m, std::hypot(got.x_m - want.x_m, got.y_m - want.y_m));
+    worst_rad = std::max(worst_rad, std::abs(mocap::wrap_angle(got.yaw_rad - want.yaw_rad)));
+    const mocap::Pose2 raw = nominal.base_from_body(body_position(f), body_orientation(f));
+    nominal_best_m = std::min(nominal_best_m, std::hypot(raw.x_m - want.x_m, raw.y_m - want.y_m));
+  }
+  EXPECT_LT(worst_m, 2e-6);  // float32 positions of about 2 m
+  EXPECT_LT(worst_rad, 2e-6);
+  EXPECT_GT(nominal_best_m, 0.08);  // |(-0.08, 0.03)| = 85 mm
+}
+
+TEST(MotiveSimulator, latency_jitter_stays_within_bounds_frames_in_order_and_is_reported) {
+  mocap::SimMotiveSettings s = quiet();
+  s.latency_s = 0.005;
+  s.latency_jitter_s = 0.003;
+  mocap::MotiveSimulator sim(s, 0);
+  natnet::FrameOfData f;
+  double lo = 1.0;
+  double hi = 0.0;
+  double sum = 0.0;
+  uint64_t last_exposure = 0;
+  int32_t last_number = -1;
+  const int frames = 2400;
+  for (int k = 0; k < frames; ++k) {
+    const int64_t t = sim.due_ns(k);
+    sim.add_ground_truth(t, {0.05 * 1e-9 * static_cast<double>(t), 0.0, 0.0}, 0.05, 0.0);
+    ASSERT_TRUE(sim.make_frame(k, t, f));
+    const double latency =
+        static_cast<double>(f.transmit_ticks - f.camera_mid_exposure_ticks) / 1e7;
+    lo = std::min(lo, latency);
+    hi = std::max(hi, latency);
+    sum += latency;
+    ASSERT_GT(f.frame_number, last_number);
+    ASSERT_GT(f.camera_mid_exposure_ticks, last_exposure) << "frame " << k;
+    ASSERT_LE(f.camera_mid_exposure_ticks, f.camera_data_received_ticks);
+    ASSERT_LE(f.camera_data_received_ticks, f.transmit_ticks);
+    last_number = f.frame_number;
+    last_exposure = f.camera_mid_exposure_ticks;
+    // What the stamps report really happened: the body is where the truth was at that exposure.
+    if (k > 0) {  // frame 0 was exposed before the first truth sample
+      ASSERT_NEAR(body_pose(f).x_m, 0.05 * seconds_at(f.camera_mid_exposure_ticks, s), 1e-6);
+    }
+  }
+  EXPECT_GE(lo, 0.002 - 1e-7);
+  EXPECT_LE(hi, 0.008 + 1e-7);
+  EXPECT_LT(lo, 0.0022);  // uniform: 2400 frames reach both ends
+  EXPECT_GT(hi, 0.0078);
+  EXPECT_NEAR(sum / frames, 0.005, 0.0002);
+}
+
+TEST(MotiveSimulator, unreported_latency_is_in_the_pose_but_not_in_the_stamps) {
+  mocap::SimMotiveSettings s = quiet();
+  s.latency_s = 0.005;
+  s.unreported_latency_s = 0.020;
+  mocap::MotiveSimulator sim(s, 0);
+  natnet::FrameOfData f;
+  for (int k = 0; k < 240; ++k) {
+    const int64_t t = sim.due_ns(k);
+    sim.add_ground_truth(t, {0.5 * 1e-9 * static_cast<double>(t), 0.0, 0.0}, 0.5, 0.0);
+    ASSERT_TRUE(sim.make_frame(k, t, f));
+  }
+  // Reported: transmit - mid-exposure = latency_s only.
+  EXPECT_EQ(f.transmit_ticks - f.camera_mid_exposure_ticks, 50'000u);
+  // Sent at 'due', but the pose is that of 25 ms before it (0.5 m/s x 25 ms = 12.5 mm).
+  const double due_s = 1e-9 * static_cast<double>(sim.due_ns(239));
+  EXPECT_NEAR(body_pose(f).x_m, 0.5 * (due_s - 0.025), 2e-6);
+  EXPECT_NEAR(seconds_at(f.transmit_ticks, s), due_s - 0.020, 1e-6);
+}
+
+TEST(MotiveSimulator, volume_scale_and_yaw_move_every_position_about_the_origin) {
+  mocap::SimMotiveSettings s = quiet();
+  s.volume_scale = 1.0005;  // 0.05 %
+  s.volume_yaw_rad = 0.01;
+  mocap::MotiveSimulator sim(s, 0);
+  sim.add_ground_truth(0, {2.0, 1.0, 0.3}, 0.0, 0.0);
+  natnet::FrameOfData f;
+  ASSERT_TRUE(sim.make_frame(0, 0, f));
+  const mocap::Vec3 p = body_position(f);
+  const double c = std::cos(0.01), sn = std::sin(0.01);
+  EXPECT_NEAR(p[0], 1.0005 * (c * 2.0 - sn * 1.0), 1e-6);
+  EXPECT_NEAR(p[1], 1.0005 * (sn * 2.0 + c * 1.0), 1e-6);
+  EXPECT_NEAR(p[2], 1.0005 * s.body_height_m, 1e-7);
+  EXPECT_NEAR(std::hypot(p[0], p[1]), 1.0005 * std::hypot(2.0, 1.0), 1e-6);  // 1.1 mm longer
+  EXPECT_NEAR(body_pose(f).yaw_rad, 0.31, 1e-6);
+  // The markers are measured in the same volume: 0.05 % farther apart, as in the definitions.
+  const auto d = sim.model_definitions().rigid_bodies.at(0).marker_positions_m;
+  const auto& m = f.labeled_markers;
+  ASSERT_EQ(m.size(), 4u);
+  const auto dist = [](const natnet::Vec3f& a, const natnet::Vec3f& b) {
+    return std::hypot(a[0] - b[0], a[1] - b[1], a[2] - b[2]);
+  };
+  const mocap::Vec3 a = s.markers_m[0], b = s.markers_m[1];
+  const double nominal = std::hypot(a[0] - b[0], a[1] - b[1], a[2] - b[2]);
+  EXPECT_NEAR(dist(m[0].position_m, m[1].position_m), 1.0005 * nominal, 1e-6);
+  EXPECT_NEAR(dist(d[0], d[1]), 1.0005 * nominal, 1e-7);
 }

@@ -31,6 +31,7 @@ class PoseFusion : public core::Component {
     double body_to_base_x_m = 0.0;  ///< base_link in the rigid body frame
     double body_to_base_y_m = 0.0;
     double body_to_base_yaw_rad = 0.0;
+    double mocap_latency_s = 0.0;  ///< latency the mocap stamps do not account for
     double heading_gate_rad = 0.35;
     double position_gate_m = 0.10;
     double mocap_sigma_m = 0.002;
@@ -54,6 +55,9 @@ class PoseFusion : public core::Component {
       a("body_to_base_y_m", body_to_base_y_m, "m", "base_link y in the rigid body frame");
       a("body_to_base_yaw_rad", body_to_base_yaw_rad, "rad",
         "base_link heading in the rigid body frame");
+      a("mocap_latency_s", mocap_latency_s, "s",
+        "extra mocap delay subtracted from each rigid body stamp (calibrated; the client "
+        "already subtracts the latency Motive reports)");
       a("heading_gate_rad", heading_gate_rad, "rad",
         "reject mocap heading this far from the odometry prediction");
       a("position_gate_m", position_gate_m, "m",

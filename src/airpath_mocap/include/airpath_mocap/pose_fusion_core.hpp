@@ -53,6 +53,9 @@ struct PoseEstimate {
 /// Settings of the fusion (units in the names; defaults suit a Kobuki under OptiTrack).
 struct PoseFilterConfig {
   Pose2 body_to_base;  ///< base_link in the rigid body's frame (calibrated mounting offset)
+  /// Mocap latency the stamps do not account for: a sample stamped t was exposed at
+  /// t - mocap_latency_s (calibrated; the NatNet client already subtracts what Motive reports).
+  double mocap_latency_s = 0.0;
   double heading_gate_rad = 0.35;  ///< reject a mocap heading this far from the prediction
   double position_gate_m = 0.10;   ///< reject a mocap position this far from the prediction
   double mocap_sigma_m = 0.002;    ///< measurement noise of one mocap sample
@@ -109,8 +112,8 @@ class PoseFilter {
   /// missing for longer than mocap_fresh_s but not longer than max_dead_reckoning_s.
   std::optional<PoseEstimate> add_odometry(const OdometrySample& s);
 
-  /// Adds a mocap pose of the rigid body (map frame) exposed at 'stamp_ns'; on kAccepted
-  /// 'out' holds the new estimate at that stamp.
+  /// Adds a mocap pose of the rigid body (map frame) stamped 'stamp_ns' (exposed
+  /// mocap_latency_s before it); on kAccepted 'out' holds the new estimate at the exposure.
   MocapVerdict add_mocap(int64_t stamp_ns, const Vec3& position_m, const Quat& orientation_xyzw,
                          PoseEstimate& out);
 

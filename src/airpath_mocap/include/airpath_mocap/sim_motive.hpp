@@ -46,6 +46,13 @@ class SimMotive : public core::Component {
     double position_noise_m = 0.0002;
     double orientation_noise_rad = 0.0005;
     double latency_s = 0.005;
+    double latency_jitter_s = 0.0;
+    double unreported_latency_s = 0.0;
+    double body_to_base_x_m = 0.0;  ///< the true base_link in the rigid body frame
+    double body_to_base_y_m = 0.0;
+    double body_to_base_yaw_rad = 0.0;
+    double volume_scale = 1.0;
+    double volume_yaw_rad = 0.0;
     double tracking_loss_rate_hz = 0.02;
     double tracking_loss_s = 0.1;
     double dropout_s = 0.0;
@@ -90,6 +97,20 @@ class SimMotive : public core::Component {
       a("orientation_noise_rad", orientation_noise_rad, "rad",
         "orientation noise, 1 sigma per axis");
       a("latency_s", latency_s, "s", "mid-exposure to transmit");
+      a("latency_jitter_s", latency_jitter_s, "s",
+        "per-frame uniform +- jitter of latency_s, reported in the camera stamps (< half a "
+        "period, <= latency_s)");
+      a("unreported_latency_s", unreported_latency_s, "s",
+        "delay after Motive's transmit stamp that the stamps do not report (network)");
+      a("body_to_base_x_m", body_to_base_x_m, "m",
+        "true base_link x in the rigid body frame (PoseFusion's body_to_base_x_m recovers it)");
+      a("body_to_base_y_m", body_to_base_y_m, "m", "true base_link y in the rigid body frame");
+      a("body_to_base_yaw_rad", body_to_base_yaw_rad, "rad",
+        "true base_link heading in the rigid body frame");
+      a("volume_scale", volume_scale, "",
+        "capture volume scale error: positions about its origin times this (wand length)");
+      a("volume_yaw_rad", volume_yaw_rad, "rad",
+        "capture volume ground plane turned about the vertical by this (calibration square)");
       a("tracking_loss_rate_hz", tracking_loss_rate_hz, "Hz", "mean rate of tracking losses");
       a("tracking_loss_s", tracking_loss_s, "s", "length of one tracking loss");
       a("dropout_s", dropout_s, "s", "length of an injected dropout (0: none)");

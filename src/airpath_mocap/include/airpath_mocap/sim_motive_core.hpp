@@ -51,6 +51,20 @@ struct SimMotiveSettings {
   double position_noise_m = 0.0002;  ///< per axis, 1 sigma
   double orientation_noise_rad = 0.0005;
   double latency_s = 0.005;            ///< mid-exposure to transmit
+  /// Per frame, the delay from exposure to sending varies by a uniform +- this (reported in the
+  /// camera time stamps, as Motive does); below half a frame period, so frames stay in order.
+  double latency_jitter_s = 0.0;
+  /// A delay after Motive's transmit stamp that the stamps do not show (network, NIC queues).
+  double unreported_latency_s = 0.0;
+  /// The true pose of base_link in the rigid body's frame (the pivot Motive streams is the
+  /// markers' centroid, not the axle centre); PoseFusion's body_to_base_* with the same values
+  /// recovers base_link. The streamed body is ground truth ⊕ body_to_base⁻¹.
+  Pose2 body_to_base;
+  /// Systematic error of the capture volume: positions about its origin scaled by
+  /// 'volume_scale' (a wand length error) and its ground plane turned by 'volume_yaw_rad'
+  /// about the vertical (the calibration square's alignment).
+  double volume_scale = 1.0;
+  double volume_yaw_rad = 0.0;
   double tracking_loss_rate_hz = 0.0;  ///< mean rate of tracking-loss events
   double tracking_loss_s = 0.1;        ///< length of one
   double dropout_s = 0.0;              ///< length of a dropout: no frames at all (0: none)
@@ -99,7 +113,8 @@ struct SimMotiveCounters {
 
 /// Builds the frames Motive would stream for a ground-truth pose, with noise and faults, and
 /// the server info and model definitions that go with them. No sockets, no clock: frame k is
-/// due at start + k / rate and exposed 'latency_s' before that.
+/// due at start + k / rate and exposed 'latency_s' (+- 'latency_jitter_s') plus
+/// 'unreported_latency_s' before that; its camera stamps show all but the unreported part.
 class MotiveSimulator {
  public:
   MotiveSimulator(SimMotiveSettings settings, int64_t start_ns);
@@ -125,6 +140,8 @@ class MotiveSimulator {
 
  private:
   void add_body(natnet::FrameOfData& f, int32_t id, const Pose2& pose, bool tracked);
+  /// A map point as the miscalibrated volume measures it.
+  Vec3 measured(const Vec3& p_map) const;
 
   SimMotiveSettings settings_;
   int64_t start_ns_;
