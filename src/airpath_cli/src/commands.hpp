@@ -23,6 +23,7 @@ inline constexpr const char* kEvaluatorType = "airpath_eval::Evaluator";
 struct RunOptions {
   std::string deploy;
   std::string process;                   ///< empty: every process of this machine, as children
+  std::vector<std::string> params_files;  ///< --params-file, applied in order before 'sets'
   std::vector<std::string> sets;         ///< "instance.param=value"
   double duration_s = 0.0;               ///< 0: until stopped
   std::string record_dir;                ///< --record: the evaluators' run folder (empty: theirs)

@@ -1,13 +1,19 @@
 // Copyright 2026 airpath developers. Apache-2.0.
 #include "airpath_cli/deploy.hpp"
 
+#include <fcntl.h>
+#include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <initializer_list>
+#include <iterator>
 #include <map>
+#include <set>
 #include <sstream>
 #include <utility>
 
@@ -22,6 +28,85 @@ using core::line_of;
 
 /// The highest domain id Cyclone's default port mapping accepts.
 constexpr int64_t kMaxDomainId = 230;
+
+/// The key under which a ROS 2 params file nests a node's parameters
+/// (https://docs.ros.org/en/humble/How-To-Guides/Node-arguments.html#parameters).
+constexpr const char* kRosParameters = "ros__parameters";
+
+/// The text of the file 'path'; 'noun' ("deploy file") names it in the DeployError otherwise.
+std::string read_text(const std::string& path, const std::string& noun) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) {
+    throw DeployError(path, 0, "no such " + noun);
+  }
+  if (!fs::is_regular_file(path, ec)) {
+    throw DeployError(path, 0, "the " + noun + " is not a regular file");
+  }
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  if (!in) {
+    throw DeployError(path, 0, "cannot read the " + noun);
+  }
+  return text.str();
+}
+
+/// The YAML node of 'text' (its first document); 'file' names it in the DeployError otherwise.
+YAML::Node load_yaml(const std::string& text, const std::string& file) {
+  try {
+    return YAML::Load(text);
+  } catch (const YAML::ParserException& e) {
+    throw DeployError(file, e.mark.line >= 0 ? e.mark.line + 1 : 0, "not valid YAML: " + e.msg);
+  }
+}
+
+/// 'node' as one line of YAML text (flow style), as ParamOverride::value holds it.
+std::string yaml_text(const YAML::Node& node) {
+  YAML::Emitter out;
+  out.SetSeqFormat(YAML::Flow);
+  out.SetMapFormat(YAML::Flow);
+  out << node;
+  return out.c_str();
+}
+
+/// Writes 'text' to 'path' through 'path'.tmp and a rename, so 'path' is either what it was or
+/// all of 'text'. Throws DeployError naming the step that failed.
+void write_atomically(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp";
+  int fd = -1;
+  const auto fail = [&](const char* step) {
+    const int err = errno;
+    if (fd >= 0) {
+      (void)::close(fd);
+    }
+    (void)::unlink(tmp.c_str());
+    throw DeployError(path, 0, std::string("cannot write the params file (") + step + " " + tmp +
+                                 "): " + std::strerror(err));
+  };
+  fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) {
+    fail("open");
+  }
+  for (size_t done = 0; done < text.size();) {
+    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
+    if (n < 0 && errno != EINTR) {
+      fail("write");
+    }
+    done += n > 0 ? static_cast<size_t>(n) : 0;
+  }
+  // On disk before the rename: a crash then leaves the old file or the whole new one.
+  if (::fsync(fd) != 0) {
+    fail("fsync");
+  }
+  const int closed = ::close(fd);
+  fd = -1;
+  if (closed != 0) {
+    fail("close");
+  }
+  if (::rename(tmp.c_str(), path.c_str()) != 0) {
+    fail("rename");
+  }
+}
 
 std::string join(const std::vector<std::string>& items) {
   std::string out;
@@ -153,6 +238,7 @@ class Parser {
   }
 
   Deploy parse(const YAML::Node& root, const std::vector<ParamOverride>& overrides);
+  std::vector<ParamOverride> parse_params(const YAML::Node& root) const;
 
  private:
   DeployProcess parse_process(const Entry& entry, const Deploy& deploy) const;
@@ -338,18 +424,93 @@ void Parser::apply(Deploy& deploy, const ParamOverride& set) const {
       try {
         value = without_marks(YAML::Load(set.value));
       } catch (const YAML::Exception& e) {
-        fail(deploy.processes_line, "--set '" + set.text() + "': the value is not YAML (" +
-                                      e.msg + ")");
+        throw set.error("the value is not YAML (" + e.msg + ")");
       }
+      // Before the first override changes them (the node is shared with the file's tree).
+      deploy.file_params.try_emplace(inst.name, YAML::Clone(inst.params));
       if (!inst.params.IsMap()) {
         inst.params = YAML::Node(YAML::NodeType::Map);
       }
       inst.params[set.param] = value;
+      deploy.overrides.push_back(set);
       return;
     }
   }
-  fail(deploy.processes_line, "--set '" + set.text() + "' names no instance of this deploy "
-                              "(instances: " + join(names) + ")");
+  throw set.error("no instance '" + set.instance + "' in the deploy " + file_ + " (instances: " +
+                    join(names) + ")",
+                  true);
+}
+
+std::vector<ParamOverride> Parser::parse_params(const YAML::Node& root) const {
+  std::vector<ParamOverride> out;
+  if (root.IsNull()) {
+    return out;
+  }
+  for (const auto& inst : entries(root, 1, "a params file", "instance: {parameter: value}",
+                                  "instance", "the params file")) {
+    const std::string in = "instance '" + inst.key + "'";
+    auto params = entries(inst.value, inst.line, in,
+                          "parameter: value (or {ros__parameters: {parameter: value}})",
+                          "parameter", in);
+    if (params.size() == 1 && params[0].key == kRosParameters) {
+      const Entry ros = params[0];
+      params = entries(ros.value, ros.line, "'" + inst.key + "." + kRosParameters + "'",
+                       "parameter: value", "parameter", in);
+    }
+    for (const auto& p : params) {
+      if (p.key == kRosParameters) {
+        fail(p.line, std::string("'") + kRosParameters + "' must be the only key of " + in +
+                       " (ROS 2's form: " + inst.key + ": {" + kRosParameters +
+                       ": {parameter: value}})");
+      }
+      if (p.value.IsNull()) {
+        fail(p.line, "parameter '" + p.key + "' of " + in + " has no value");
+      }
+      check_unique_keys(p.value, "the value of " + inst.key + "." + p.key);
+      ParamOverride& set = out.emplace_back();
+      set.instance = inst.key;
+      set.param = p.key;
+      set.value = yaml_text(p.value);
+      set.file = file_;
+      set.line = p.line;
+      set.instance_line = inst.line;
+    }
+  }
+  return out;
+}
+
+/// The override that makes 'factory' refuse the parameters of 'inst' with 'error', or nullptr:
+/// the latest one whose parameter, set back to the deploy file's value (or to none), makes the
+/// component accept them or refuse them for another reason.
+const ParamOverride* override_at_fault(const Deploy& deploy, const core::InstanceSpec& inst,
+                                       const core::ComponentFactory& factory,
+                                       const std::string& error) {
+  const auto file_params = deploy.file_params.find(inst.name);
+  if (file_params == deploy.file_params.end()) {
+    return nullptr;
+  }
+  const YAML::Node& original = file_params->second;
+  std::set<std::string> tried;
+  for (auto it = deploy.overrides.rbegin(); it != deploy.overrides.rend(); ++it) {
+    if (it->instance != inst.name || !tried.insert(it->param).second) {
+      continue;
+    }
+    YAML::Node params = YAML::Clone(inst.params);
+    if (original.IsMap() && original[it->param]) {
+      params[it->param] = YAML::Clone(original[it->param]);
+    } else {
+      params.remove(it->param);
+    }
+    try {
+      factory.validate(params);
+      return &*it;
+    } catch (const core::ConfigError& e) {
+      if (e.what() != error) {
+        return &*it;
+      }
+    }
+  }
+  return nullptr;
 }
 
 }  // namespace
@@ -367,8 +528,74 @@ ParamOverride ParamOverride::parse(std::string_view text) {
     throw std::invalid_argument("--set '" + std::string(text) +
                                 "': expected INSTANCE.PARAM=VALUE, e.g. talker.period_s=0.5");
   }
-  return {std::string(text.substr(0, dot)), std::string(text.substr(dot + 1, eq - dot - 1)),
-          std::string(text.substr(eq + 1))};
+  ParamOverride set;
+  set.instance = text.substr(0, dot);
+  set.param = text.substr(dot + 1, eq - dot - 1);
+  set.value = text.substr(eq + 1);
+  return set;
+}
+
+DeployError ParamOverride::error(const std::string& message, bool at_instance) const {
+  if (file.empty()) {
+    return DeployError("--set '" + text() + "'", 0, message);
+  }
+  return DeployError(file, at_instance ? instance_line : line, message);
+}
+
+std::vector<ParamOverride> parse_params_file(const std::string& text, const std::string& file) {
+  return Parser(file).parse_params(load_yaml(text, file));
+}
+
+std::vector<ParamOverride> load_params_file(const std::string& path) {
+  return parse_params_file(read_text(path, "params file"), path);
+}
+
+void write_params_file(const std::string& path, const std::string& header,
+                       const std::vector<ParamsFileEntry>& entries) {
+  // Grouped by instance, in order of first appearance; each parameter once.
+  std::vector<std::pair<std::string, std::string>> groups;  // instance, its lines
+  std::set<std::pair<std::string, std::string>> seen;
+  for (const auto& e : entries) {
+    const std::string name = "'" + e.instance + "." + e.param + "'";
+    if (e.instance.empty() || e.param.empty()) {
+      throw std::invalid_argument("params file entry " + name + ": empty instance or parameter");
+    }
+    if (!seen.emplace(e.instance, e.param).second) {
+      throw std::invalid_argument("params file entry " + name + " given twice");
+    }
+    if (e.comment.find_first_of("\r\n") != std::string::npos) {
+      throw std::invalid_argument("params file entry " + name + ": the comment has a line break");
+    }
+    YAML::Node value;
+    try {
+      value = YAML::Load(e.value);
+    } catch (const YAML::Exception& err) {
+      throw std::invalid_argument("params file entry " + name + ": the value '" + e.value +
+                                  "' is not YAML (" + err.msg + ")");
+    }
+    if (value.IsNull()) {
+      throw std::invalid_argument("params file entry " + name + " has no value");
+    }
+    auto group = groups.begin();
+    while (group != groups.end() && group->first != e.instance) {
+      ++group;
+    }
+    if (group == groups.end()) {
+      groups.emplace_back(e.instance, yaml_text(YAML::Node(e.instance)) + ":\n");
+      group = std::prev(groups.end());
+    }
+    group->second += "  " + yaml_text(YAML::Node(e.param)) + ": " + yaml_text(value) +
+                     (e.comment.empty() ? "" : "  # " + e.comment) + "\n";
+  }
+  std::string text;
+  std::istringstream header_lines(header);
+  for (std::string line; std::getline(header_lines, line);) {
+    text += line.empty() ? "#\n" : "# " + line + "\n";
+  }
+  for (const auto& group : groups) {
+    text += group.second;
+  }
+  write_atomically(path, text);
 }
 
 const DeployProcess* Deploy::find(std::string_view name) const {
@@ -398,27 +625,11 @@ std::vector<core::ProcessSpec> Deploy::specs() const {
 
 Deploy parse_deploy(const std::string& text, const std::string& file,
                     const std::vector<ParamOverride>& overrides) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::ParserException& e) {
-    throw DeployError(file, e.mark.line >= 0 ? e.mark.line + 1 : 0, "not valid YAML: " + e.msg);
-  }
-  return Parser(file).parse(root, overrides);
+  return Parser(file).parse(load_yaml(text, file), overrides);
 }
 
 Deploy load_deploy(const std::string& path, const std::vector<ParamOverride>& overrides) {
-  std::error_code ec;
-  if (!fs::is_regular_file(path, ec)) {
-    throw DeployError(path, 0, "no such deploy file");
-  }
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  if (!in) {
-    throw DeployError(path, 0, "cannot read the deploy file");
-  }
-  return parse_deploy(text.str(), path, overrides);
+  return parse_deploy(read_text(path, "deploy file"), path, overrides);
 }
 
 void check_cyclone_config(const Deploy& deploy) {
@@ -472,8 +683,15 @@ void check_components(const Deploy& deploy, const DeployProcess& process,
     try {
       factory->validate(inst.params);
     } catch (const core::ConfigError& e) {
-      throw DeployError(deploy.file, e.line() > 0 ? e.line() : inst.line,
-                        "instance '" + inst.name + "' (" + inst.type + "): " + e.what());
+      const std::string message = "instance '" + inst.name + "' (" + inst.type + "): " + e.what();
+      // A line is the deploy file's: values from overrides carry none.
+      if (e.line() > 0) {
+        throw DeployError(deploy.file, e.line(), message);
+      }
+      if (const ParamOverride* set = override_at_fault(deploy, inst, *factory, e.what())) {
+        throw set->error(message);
+      }
+      throw DeployError(deploy.file, inst.line, message);
     }
   }
 }

@@ -167,6 +167,11 @@ int main(int argc, char** argv) {
            "process here with --process");
   run_cmd->add_option("deploy", run.deploy, "Deploy YAML file")->required();
   run_cmd->add_option("--process", run.process, "Run only this process, in this OS process");
+  run_cmd->add_option("--params-file", run.params_files,
+                      "Override parameters from a YAML file of INSTANCE: {PARAM: VALUE} (or "
+                      "INSTANCE: {ros__parameters: {PARAM: VALUE}}); repeatable, applied in "
+                      "order, before every --set")
+    ->allow_extra_args(false);
   run_cmd->add_option("--set", run.sets, "Override a parameter: INSTANCE.PARAM=VALUE (repeatable)")
     ->allow_extra_args(false);
   run_cmd->add_option("--record", run.record_dir,

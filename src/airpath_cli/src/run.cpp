@@ -289,6 +289,9 @@ std::vector<Child> child_commands(const Deploy& deploy,
       child.argv.insert(child.argv.end(), {"--domain", std::to_string(*options.domain)});
     }
     child.argv.insert(child.argv.end(), {"run", deploy.file, "--process", p->spec.name});
+    for (const auto& file : options.params_files) {
+      child.argv.insert(child.argv.end(), {"--params-file", file});
+    }
     for (const auto& set : options.sets) {
       child.argv.insert(child.argv.end(), {"--set", set});
     }
@@ -318,9 +321,12 @@ int run_deploy(const RunOptions& options) {
   std::vector<ParamOverride> sets;
   RunOptions effective = options;  // what the children are started with
   effective.record_dir.clear();
+  // The children may start elsewhere; the files are given as the user meant them.
   if (!options.secure_dir.empty()) {
-    // The children may start elsewhere; the folder is given as the user meant it.
     effective.secure_dir = std::filesystem::absolute(options.secure_dir).lexically_normal();
+  }
+  for (auto& file : effective.params_files) {
+    file = std::filesystem::absolute(file).lexically_normal();
   }
   try {
     for (const auto& text : options.sets) {
@@ -331,7 +337,14 @@ int run_deploy(const RunOptions& options) {
     return core::kExitBadInput;
   }
   try {
-    Deploy deploy = load_deploy(options.deploy, sets);
+    // Every params file in the order given, then every --set: the last value of a parameter wins.
+    std::vector<ParamOverride> overrides;
+    for (const auto& file : options.params_files) {
+      const auto from_file = load_params_file(file);
+      overrides.insert(overrides.end(), from_file.begin(), from_file.end());
+    }
+    overrides.insert(overrides.end(), sets.begin(), sets.end());
+    Deploy deploy = load_deploy(options.deploy, overrides);
     if (!options.record_dir.empty()) {
       // --record DIR is `--set E.record_dir=DIR` for every evaluator E of the deploy; the
       // children get the --set, so they agree on the folder whatever their working directory.
@@ -350,10 +363,13 @@ int run_deploy(const RunOptions& options) {
       }
       const std::string folder = std::filesystem::absolute(options.record_dir).string();
       for (const auto& name : evaluators) {
-        sets.push_back(ParamOverride{name, "record_dir", yaml_quoted(folder)});
-        effective.sets.push_back(sets.back().text());
+        ParamOverride& set = overrides.emplace_back();
+        set.instance = name;
+        set.param = "record_dir";
+        set.value = yaml_quoted(folder);
+        effective.sets.push_back(set.text());
       }
-      deploy = load_deploy(options.deploy, sets);
+      deploy = load_deploy(options.deploy, overrides);
     }
     if (options.domain) {
       deploy.domain_id = *options.domain;

@@ -9,9 +9,11 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "airpath_cli/subprocess.hpp"
+#include "airpath_core/testing.hpp"
 
 namespace fs = std::filesystem;
 using airpath::cli::CommandResult;
@@ -49,6 +51,14 @@ class Cli : public ::testing::Test {
                     std::vector<std::string> extra_args = {},
                     const std::vector<std::string>& env = {}) const {
     const std::string file = write("deploy.yaml", text);
+    expect_error_at(text, file + ":" + std::to_string(line) + ": ", fragment, extra_args, env);
+  }
+
+  /// As expect_error(), for an error that starts with 'location' ("FILE:LINE: ", "--set ...").
+  void expect_error_at(const std::string& text, const std::string& location,
+                       const std::string& fragment, std::vector<std::string> extra_args = {},
+                       const std::vector<std::string>& env = {}) const {
+    const std::string file = write("deploy.yaml", text);
     std::vector<std::string> args{"run", file};
     args.insert(args.end(), extra_args.begin(), extra_args.end());
     const CommandResult r = airpath(args, env);
@@ -57,7 +67,6 @@ class Cli : public ::testing::Test {
     EXPECT_EQ(r.out, "");
     ASSERT_FALSE(r.err.empty());
     EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << "more than one line:\n" << r.err;
-    const std::string location = file + ":" + std::to_string(line) + ": ";
     EXPECT_EQ(r.err.rfind(location, 0), 0u) << "expected to start with " << location << ":\n"
                                             << r.err;
     EXPECT_NE(r.err.find(fragment), std::string::npos) << r.err;
@@ -148,12 +157,16 @@ TEST_F(Cli, missing_cyclone_config) {
 }
 
 TEST_F(Cli, set_naming_an_unknown_instance) {
-  expect_error(kTalker, 1, "--set 'talkr.period_s=1' names no instance of this deploy "
-               "(instances: talker)", {"--set", "talkr.period_s=1"});
+  expect_error_at(kTalker, "--set 'talkr.period_s=1': ",
+                  "no instance 'talkr' in the deploy " + (dir_ / "deploy.yaml").string() +
+                    " (instances: talker)",
+                  {"--set", "talkr.period_s=1"});
 }
 
 TEST_F(Cli, set_value_is_validated_by_the_component) {
-  expect_error(kTalker, 4, "period_s must be > 0", {"--set", "talker.period_s=0"});
+  expect_error_at(kTalker, "--set 'talker.period_s=0': ",
+                  "instance 'talker' (airpath_examples::Talker): period_s must be > 0",
+                  {"--set", "talker.period_s=0"});
 }
 
 TEST_F(Cli, set_without_equals_sign_is_rejected) {
@@ -259,4 +272,78 @@ TEST_F(Cli, bad_command_lines_exit_2) {
   EXPECT_EQ(airpath({"topic"}).exit_code, 2);
   EXPECT_EQ(airpath({"topic", "hz", "x", "--window", "1"}).exit_code, 2);
   EXPECT_EQ(airpath({"--domain", "999", "topic", "list"}).exit_code, 2);
+}
+
+namespace {
+
+/// kTalker on this test binary's DDS domain, for the tests that run it.
+std::string talker_on_test_domain() {
+  return "domain_id: " + std::to_string(airpath::core::testing::test_domain()) + "\n" + kTalker;
+}
+
+}  // namespace
+
+TEST_F(Cli, params_file_problems_are_one_line_at_the_files_line) {
+  const std::string deploy = write("deploy.yaml", kTalker);
+  const std::string p = (dir_ / "p.yaml").string();
+  // Each params file text and the exact line `airpath run` prints for it.
+  const std::vector<std::pair<std::string, std::string>> cases{
+    {"talker:\n  period_s: [0.5\n", p + ":3: not valid YAML: end of sequence flow not found"},
+    {"[talker]\n", p + ":1: a params file must be a map of instance: {parameter: value}"},
+    {"# calibrated\npath_follower:\n  latency_s: 0.2\n",
+     p + ":2: no instance 'path_follower' in the deploy " + deploy + " (instances: talker)"},
+    {"talker: 0.5\n", p + ":1: instance 'talker' must be a map of parameter: value (or "
+                          "{ros__parameters: {parameter: value}})"},
+    {"talker:\n  text: hi\n  perod_s: 1\n",
+     p + ":3: instance 'talker' (airpath_examples::Talker): unknown parameter 'perod_s' "
+         "(known: count, period_s, text)"},
+    {"talker:\n  period_s: often\n",
+     p + ":2: instance 'talker' (airpath_examples::Talker): 'parameter 'period_s'' must be a "
+         "number, got 'often'"},
+    {"talker:\n  period_s: 0\n",
+     p + ":2: instance 'talker' (airpath_examples::Talker): period_s must be > 0"},
+    {"talker:\n  ros__parameters:\n    text: hi\n    period_s: -1\n",
+     p + ":4: instance 'talker' (airpath_examples::Talker): period_s must be > 0"},
+  };
+  for (const auto& [text, error] : cases) {
+    write("p.yaml", text);
+    const CommandResult r = airpath({"run", deploy, "--params-file", p});
+    EXPECT_EQ(r.exit_code, 2) << text;
+    EXPECT_EQ(r.out, "");
+    EXPECT_EQ(r.err, error + "\n") << text;
+  }
+  const CommandResult missing = airpath({"run", deploy, "--params-file", p + ".nope"});
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_EQ(missing.err, p + ".nope: no such params file\n");
+  // A good file first does not hide a bad second one.
+  write("good.yaml", "talker: {period_s: 0.2}\n");
+  write("p.yaml", "talker: {period_s: 0}\n");
+  const CommandResult second =
+    airpath({"run", deploy, "--params-file", (dir_ / "good.yaml").string(), "--params-file", p});
+  EXPECT_EQ(second.exit_code, 2);
+  EXPECT_EQ(second.err,
+            p + ":1: instance 'talker' (airpath_examples::Talker): period_s must be > 0\n");
+}
+
+TEST_F(Cli, set_wins_over_params_files_wherever_it_is_given) {
+  const std::string deploy = write("deploy.yaml", talker_on_test_domain());
+  const std::string p = write("p.yaml", "talker:\n  ros__parameters: {period_s: 0, text: file}\n");
+  // The file's period is refused alone; the --set, given first, replaces it.
+  const CommandResult r = airpath({"run", deploy, "--set", "talker.period_s=0.05",
+                                   "--params-file", p, "--process", "demo", "--duration", "0.3"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("said 'file' #1"), std::string::npos) << r.err;
+  write("p.yaml", "talker: {period_s: 0.05}\n");
+  expect_error_at(talker_on_test_domain(), "--set 'talker.period_s=-1': ",
+                  "instance 'talker' (airpath_examples::Talker): period_s must be > 0",
+                  {"--params-file", p, "--set", "talker.period_s=-1"});
+}
+
+TEST_F(Cli, params_files_reach_every_child) {
+  const std::string deploy = write("deploy.yaml", talker_on_test_domain());
+  const std::string p = write("p.yaml", "talker: {text: bonjour, period_s: 0.05}\n");
+  const CommandResult r = airpath({"run", deploy, "--params-file", p, "--duration", "0.5"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("started process 'demo'"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("said 'bonjour' #1"), std::string::npos) << r.err;
 }

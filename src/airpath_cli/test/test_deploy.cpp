@@ -4,17 +4,23 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <string>
 #include <vector>
 
 #include "airpath_cli/deploy.hpp"
 
 namespace fs = std::filesystem;
+using airpath::cli::check_components;
 using airpath::cli::check_cyclone_peers;
 using airpath::cli::Deploy;
 using airpath::cli::DeployError;
+using airpath::cli::load_params_file;
 using airpath::cli::ParamOverride;
+using airpath::cli::ParamsFileEntry;
 using airpath::cli::parse_deploy;
+using airpath::cli::parse_params_file;
+using airpath::cli::write_params_file;
 
 namespace {
 
@@ -181,11 +187,12 @@ TEST(Deploy, set_overrides_a_parameter_of_any_process) {
   EXPECT_EQ(d.processes[0].spec.instances[0].params["period_s"].Mark().line, -1);
 }
 
-TEST(Deploy, set_naming_an_unknown_instance_is_an_error) {
+TEST(Deploy, set_naming_an_unknown_instance_is_an_error_of_the_set) {
   const DeployError e = error_of(kFull, {ParamOverride::parse("talkr.period_s=1")});
-  EXPECT_EQ(e.line(), 3);
-  EXPECT_NE(e.message().find("names no instance of this deploy (instances: talker, listener)"),
-            std::string::npos);
+  EXPECT_EQ(std::string(e.what()), "--set 'talkr.period_s=1': no instance 'talkr' in the deploy "
+                                   "d.yaml (instances: talker, listener)");
+  EXPECT_EQ(std::string(error_of(kFull, {ParamOverride::parse("talker.period_s=[")}).what()),
+            "--set 'talker.period_s=[': the value is not YAML (end of sequence flow not found)");
 }
 
 TEST(ParamOverride, splits_at_the_last_dot_before_the_equals_sign) {
@@ -275,4 +282,292 @@ TEST(CyclonePeers, a_peer_without_an_address_is_refused_at_its_line_unless_for_a
     EXPECT_NE(e.message().find("not well-formed XML"), std::string::npos) << e.what();
   }
   std::filesystem::remove_all(dir);
+}
+
+namespace {
+
+constexpr const char* kTalkerDeploy =
+  "processes:\n"
+  "  demo:\n"
+  "    components:\n"
+  "      talker:\n"
+  "        type: airpath_examples::Talker\n"
+  "        params: {period_s: 0.1}\n";
+
+/// The overrides of 'text' as params file "p.yaml".
+std::vector<ParamOverride> params_of(const std::string& text) {
+  return parse_params_file(text, "p.yaml");
+}
+
+/// The error parse_params_file throws for 'text' (as file "p.yaml").
+std::string params_error_of(const std::string& text) {
+  try {
+    (void)params_of(text);
+  } catch (const DeployError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+/// The error check_components throws for kTalkerDeploy with 'overrides', or "(no error)".
+std::string talker_check_error(const std::vector<ParamOverride>& overrides) {
+  const airpath::core::ComponentIndex index;
+  const Deploy d = parse_deploy(kTalkerDeploy, "d.yaml", overrides);
+  try {
+    check_components(d, d.processes[0], index);
+  } catch (const DeployError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+/// A fresh folder for one test.
+fs::path temp_dir(const std::string& name) {
+  const fs::path dir =
+    fs::temp_directory_path() / ("airpath_params_" + std::to_string(getpid()) + "_" + name);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+std::string read(const fs::path& path) {
+  std::ifstream in(path);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+}  // namespace
+
+TEST(ParamsFile, reads_every_parameter_with_its_file_and_lines) {
+  const auto sets = params_of("# written by airpath calibrate\n"
+                              "path_follower:\n"
+                              "  latency_s: 0.201\n"
+                              "  wheel_lag_s: 0.052\n"
+                              "pose_fusion: {body_to_base_x_m: -0.0123}\n"
+                              "camera:\n"
+                              "  text: \"hello world\"\n"
+                              "  gains: [1, 2.5]\n");
+  ASSERT_EQ(sets.size(), 5u);
+  EXPECT_EQ(sets[0].instance, "path_follower");
+  EXPECT_EQ(sets[0].param, "latency_s");
+  EXPECT_EQ(sets[0].value, "0.201");
+  EXPECT_EQ(sets[0].file, "p.yaml");
+  EXPECT_EQ(sets[0].line, 3);
+  EXPECT_EQ(sets[0].instance_line, 2);
+  EXPECT_EQ(sets[1].text(), "path_follower.wheel_lag_s=0.052");
+  EXPECT_EQ(sets[1].line, 4);
+  EXPECT_EQ(sets[2].text(), "pose_fusion.body_to_base_x_m=-0.0123");
+  EXPECT_EQ(sets[2].line, 5);
+  EXPECT_EQ(sets[3].value, "hello world");
+  EXPECT_EQ(sets[4].value, "[1, 2.5]");
+  EXPECT_EQ(sets[4].instance_line, 6);
+  EXPECT_TRUE(params_of("# nothing calibrated yet\n").empty());
+}
+
+TEST(ParamsFile, reads_the_ros2_form) {
+  const auto sets = params_of("talker:\n  ros__parameters:\n    period_s: 0.5\n    text: hi\n");
+  ASSERT_EQ(sets.size(), 2u);
+  EXPECT_EQ(sets[0].text(), "talker.period_s=0.5");
+  EXPECT_EQ(sets[0].line, 3);
+  EXPECT_EQ(sets[0].instance_line, 1);
+  EXPECT_EQ(sets[1].text(), "talker.text=hi");
+}
+
+TEST(ParamsFile, every_problem_is_one_line_at_its_place) {
+  EXPECT_EQ(params_error_of("- talker\n"),
+            "p.yaml:1: a params file must be a map of instance: {parameter: value}");
+  EXPECT_EQ(params_error_of("talker:\n  period_s: [1,\n"),
+            "p.yaml:3: not valid YAML: end of sequence flow not found");
+  EXPECT_EQ(params_error_of("talker: 0.5\n"),
+            "p.yaml:1: instance 'talker' must be a map of parameter: value (or "
+            "{ros__parameters: {parameter: value}})");
+  EXPECT_EQ(params_error_of("x: 1\ntalker:\n"),
+            "p.yaml:1: instance 'x' must be a map of parameter: value (or "
+            "{ros__parameters: {parameter: value}})");
+  EXPECT_EQ(params_error_of("talker:\n"),
+            "p.yaml:1: instance 'talker' must be a map of parameter: value (or "
+            "{ros__parameters: {parameter: value}}), got nothing");
+  EXPECT_EQ(params_error_of("talker:\n  period_s:\n"),
+            "p.yaml:2: parameter 'period_s' of instance 'talker' has no value");
+  EXPECT_EQ(params_error_of("talker:\n  period_s: 1\n  period_s: 2\n"),
+            "p.yaml:3: duplicate parameter 'period_s' in instance 'talker' (first at line 2)");
+  EXPECT_EQ(params_error_of("talker: {period_s: 1}\ntalker: {text: a}\n"),
+            "p.yaml:2: duplicate instance 'talker' in the params file (first at line 1)");
+  EXPECT_EQ(params_error_of("talker:\n  ros__parameters: {period_s: 1}\n  text: a\n"),
+            "p.yaml:2: 'ros__parameters' must be the only key of instance 'talker' (ROS 2's "
+            "form: talker: {ros__parameters: {parameter: value}})");
+  EXPECT_EQ(params_error_of("talker:\n  ros__parameters: 3\n"),
+            "p.yaml:2: 'talker.ros__parameters' must be a map of parameter: value");
+}
+
+TEST(ParamsFile, a_missing_or_unreadable_file_names_the_file) {
+  const fs::path dir = temp_dir("missing");
+  try {
+    (void)load_params_file((dir / "nope.yaml").string());
+    ADD_FAILURE() << "no error";
+  } catch (const DeployError& e) {
+    EXPECT_EQ(std::string(e.what()), (dir / "nope.yaml").string() + ": no such params file");
+  }
+  try {
+    (void)load_params_file(dir.string());
+    ADD_FAILURE() << "no error";
+  } catch (const DeployError& e) {
+    EXPECT_EQ(std::string(e.what()), dir.string() + ": the params file is not a regular file");
+  }
+  fs::remove_all(dir);
+}
+
+TEST(ParamsFile, written_then_loaded_gives_the_same_overrides) {
+  const fs::path dir = temp_dir("round_trip");
+  const std::string path = (dir / "calibration.yaml").string();
+  const std::vector<ParamsFileEntry> entries{
+    {"path_follower", "latency_s", "0.201", "from 12 runs"},
+    {"pose_fusion", "body_to_base_x_m", "-0.0123", ""},
+    {"path_follower", "wheel_lag_s", "0.052", ""},
+    {"camera", "text", "\"hello: world\"", "a string that needs quotes"},
+    {"camera", "gains", "[1, 2.5]", ""},
+    {"kobuki_driver", "wheel_base_m", "0.2331", ""},
+  };
+  write_params_file(path, "written by airpath calibrate\n\nrun 3", entries);
+  EXPECT_EQ(read(path),
+            "# written by airpath calibrate\n"
+            "#\n"
+            "# run 3\n"
+            "path_follower:\n"
+            "  latency_s: 0.201  # from 12 runs\n"
+            "  wheel_lag_s: 0.052\n"
+            "pose_fusion:\n"
+            "  body_to_base_x_m: -0.0123\n"
+            "camera:\n"
+            "  text: \"hello: world\"  # a string that needs quotes\n"
+            "  gains: [1, 2.5]\n"
+            "kobuki_driver:\n"
+            "  wheel_base_m: 0.2331\n");
+  EXPECT_FALSE(fs::exists(path + ".tmp"));
+  const auto sets = load_params_file(path);
+  ASSERT_EQ(sets.size(), entries.size());
+  // Grouped by instance in order of first appearance, each parameter at its line.
+  const std::vector<size_t> order{0, 2, 1, 3, 4, 5};
+  for (size_t i = 0; i < sets.size(); ++i) {
+    const auto& e = entries[order[i]];
+    EXPECT_EQ(sets[i].instance, e.instance);
+    EXPECT_EQ(sets[i].param, e.param);
+    EXPECT_EQ(sets[i].value, e.value);
+    EXPECT_EQ(sets[i].file, path);
+  }
+  EXPECT_EQ(sets[3].line, 10);
+  // Written again from what was read: the same file.
+  std::vector<ParamsFileEntry> again;
+  for (const auto& set : sets) {
+    again.push_back({set.instance, set.param, set.value, ""});
+  }
+  write_params_file(path, "", again);
+  EXPECT_EQ(load_params_file(path).size(), sets.size());
+  EXPECT_EQ(read(path).rfind("path_follower:\n  latency_s: 0.201\n", 0), 0u) << read(path);
+  fs::remove_all(dir);
+}
+
+TEST(ParamsFile, a_failed_write_leaves_no_file_and_no_half_file) {
+  const fs::path dir = temp_dir("failed_write");
+  const std::vector<ParamsFileEntry> one{{"talker", "period_s", "0.5", ""}};
+  // The rename over a folder fails after the temporary file is written in full.
+  fs::create_directories(dir / "taken.yaml");
+  try {
+    write_params_file((dir / "taken.yaml").string(), "", one);
+    ADD_FAILURE() << "no error";
+  } catch (const DeployError& e) {
+    EXPECT_EQ(e.file(), (dir / "taken.yaml").string());
+    EXPECT_NE(e.message().find("cannot write the params file (rename "), std::string::npos)
+      << e.what();
+  }
+  EXPECT_TRUE(fs::is_directory(dir / "taken.yaml"));
+  EXPECT_FALSE(fs::exists(dir / "taken.yaml.tmp"));
+  try {
+    write_params_file((dir / "no" / "p.yaml").string(), "", one);
+    ADD_FAILURE() << "no error";
+  } catch (const DeployError& e) {
+    EXPECT_NE(e.message().find("(open " + (dir / "no" / "p.yaml.tmp").string() + "): "),
+              std::string::npos) << e.what();
+  }
+  // Bad entries are refused before anything is written: the old file stays.
+  const std::string path = (dir / "p.yaml").string();
+  write_params_file(path, "old", one);
+  const std::string old = read(path);
+  EXPECT_THROW(write_params_file(path, "", {{"talker", "period_s", "[1,", ""}}),
+               std::invalid_argument);
+  EXPECT_THROW(write_params_file(path, "", {{"talker", "period_s", "", ""}}),
+               std::invalid_argument);
+  EXPECT_THROW(write_params_file(path, "", {one[0], one[0]}), std::invalid_argument);
+  EXPECT_THROW(write_params_file(path, "", {{"", "period_s", "1", ""}}), std::invalid_argument);
+  EXPECT_THROW(write_params_file(path, "", {{"talker", "period_s", "1", "two\nlines"}}),
+               std::invalid_argument);
+  EXPECT_EQ(read(path), old);
+  fs::remove_all(dir);
+}
+
+TEST(ParamsFile, applied_values_reach_check_components) {
+  const auto from_file = params_of("talker:\n  period_s: 0.25\n  text: calibrated\n");
+  const Deploy d = parse_deploy(kTalkerDeploy, "d.yaml", from_file);
+  const auto& params = d.processes[0].spec.instances[0].params;
+  EXPECT_DOUBLE_EQ(params["period_s"].as<double>(), 0.25);
+  EXPECT_EQ(params["text"].as<std::string>(), "calibrated");
+  EXPECT_EQ(talker_check_error(from_file), "(no error)");
+  // The value check_components validates is the file's: refused at the file's line.
+  EXPECT_EQ(talker_check_error(params_of("talker:\n  text: x\n  period_s: 0\n")),
+            "p.yaml:3: instance 'talker' (airpath_examples::Talker): period_s must be > 0");
+  EXPECT_EQ(talker_check_error(params_of("talker:\n  ros__parameters:\n    period_s: -1\n")),
+            "p.yaml:3: instance 'talker' (airpath_examples::Talker): period_s must be > 0");
+  EXPECT_EQ(talker_check_error(params_of("talker:\n  period_s: fast\n")),
+            "p.yaml:2: instance 'talker' (airpath_examples::Talker): 'parameter 'period_s'' "
+            "must be a number, got 'fast'");
+  EXPECT_EQ(talker_check_error(params_of("talker:\n  text: a\n  perod_s: 1\n")),
+            "p.yaml:3: instance 'talker' (airpath_examples::Talker): unknown parameter 'perod_s' "
+            "(known: count, period_s, text)");
+}
+
+TEST(ParamsFile, an_instance_not_in_the_deploy_is_an_error_at_its_line) {
+  try {
+    (void)parse_deploy(kFull, "d.yaml", params_of("talker: {period_s: 1}\nlistner:\n  x: 1\n"));
+    ADD_FAILURE() << "no error";
+  } catch (const DeployError& e) {
+    EXPECT_EQ(std::string(e.what()), "p.yaml:2: no instance 'listner' in the deploy d.yaml "
+                                     "(instances: talker, listener)");
+  }
+}
+
+TEST(ParamsFile, files_apply_in_order_then_every_set_wins) {
+  auto overrides = params_of("talker: {period_s: 0}\n");  // refused alone
+  const auto second = parse_params_file("talker: {period_s: 0.3}\n", "q.yaml");
+  overrides.insert(overrides.end(), second.begin(), second.end());
+  EXPECT_EQ(talker_check_error(overrides), "(no error)");
+  overrides.push_back(ParamOverride::parse("talker.period_s=0.5"));
+  const Deploy d = parse_deploy(kTalkerDeploy, "d.yaml", overrides);
+  EXPECT_DOUBLE_EQ(d.processes[0].spec.instances[0].params["period_s"].as<double>(), 0.5);
+  EXPECT_EQ(talker_check_error(overrides), "(no error)");
+  // The value in effect is the one named when it is refused.
+  overrides.push_back(ParamOverride::parse("talker.period_s=-2"));
+  EXPECT_EQ(talker_check_error(overrides), "--set 'talker.period_s=-2': instance 'talker' "
+                                           "(airpath_examples::Talker): period_s must be > 0");
+  EXPECT_EQ(talker_check_error({ParamOverride::parse("talker.period_s=0.2"),
+                                parse_params_file("talker: {period_s: 0}\n", "q.yaml")[0]}),
+            "q.yaml:1: instance 'talker' (airpath_examples::Talker): period_s must be > 0");
+}
+
+TEST(ParamsFile, a_bad_value_of_the_deploy_file_stays_the_deploy_files) {
+  // The override is fine, the deploy's own parameter is not: the deploy file is named.
+  const airpath::core::ComponentIndex index;
+  const Deploy d = parse_deploy(
+    "processes:\n  p:\n    components:\n      talker:\n        type: airpath_examples::Talker\n"
+    "        params:\n          period_s: -1\n", "d.yaml", params_of("talker: {text: hi}\n"));
+  try {
+    check_components(d, d.processes[0], index);
+    ADD_FAILURE() << "no error";
+  } catch (const DeployError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "d.yaml:4: instance 'talker' (airpath_examples::Talker): period_s must be > 0");
+  }
+  // ... unless an override sets the parameter itself.
+  const Deploy fixed = parse_deploy(
+    "processes:\n  p:\n    components:\n      talker:\n        type: airpath_examples::Talker\n"
+    "        params:\n          period_s: -1\n", "d.yaml", params_of("talker: {period_s: 1}\n"));
+  EXPECT_NO_THROW(check_components(fixed, fixed.processes[0], index));
 }
