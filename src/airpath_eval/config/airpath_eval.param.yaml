@@ -9,3 +9,5 @@ exit_when_done: false         # true: stop the process after the first run folde
                               # (exit 0 if the follower finished, 1 otherwise)
 timeout_s: 0.0                # > 0: a run without FINISHED/STOPPED this long after FOLLOWING is
                               # written as not finished, reason "timeout"
+goal_tolerance_m: 0.01        # report.json 'finished' needs the last actual pose this close to the
+                              # planned end (the follower stops within its own 0.002 m)

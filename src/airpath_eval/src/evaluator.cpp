@@ -69,6 +69,9 @@ void Evaluator::Config::validate() const {
                        "settle_s must be 0..3600 s");
   AIRPATH_CONFIG_CHECK(std::isfinite(timeout_s) && timeout_s >= 0.0 && timeout_s <= 1e6,
                        "timeout_s must be 0 (none) or a positive number of seconds up to 1e6");
+  AIRPATH_CONFIG_CHECK(std::isfinite(goal_tolerance_m) && goal_tolerance_m >= 0.0 &&
+                         goal_tolerance_m <= 10.0,
+                       "goal_tolerance_m must be 0..10 m");
 }
 
 void Evaluator::configure(core::Context& ctx) {
@@ -96,6 +99,17 @@ void Evaluator::configure(core::Context& ctx) {
                            static_cast<uint32_t>(p.source));
       }
     });
+  // In simulation the follower's own pose is scored too: how far the estimate it drove on is
+  // from where the plan says, beside where the robot really went.
+  if (truth) {
+    measured_reader_ = ctx.create_reader<msg::Pose2D>(
+      "robot/pose", "pose", [this](const msg::Pose2D& p, const dds_sample_info_t&) {
+        if (p.robot_id == static_cast<uint32_t>(config_.robot_id)) {
+          recorder_->on_measured_pose(p.header.stamp_ns, p.x_m, p.y_m, p.yaw_rad,
+                                      static_cast<uint32_t>(p.source));
+        }
+      });
+  }
 }
 
 void Evaluator::deactivate() {
@@ -111,6 +125,7 @@ void Evaluator::deactivate() {
 }
 
 void Evaluator::cleanup() {
+  measured_reader_.reset();
   pose_reader_.reset();
   status_reader_.reset();
   trajectory_reader_.reset();
@@ -184,21 +199,18 @@ bool Evaluator::write(RunData run) {
                       run.trajectory_id, config_.robot_id, pose_reader_->topic_name());
   } else {
     try {
-      const Report report = evaluate(run);
+      const Report report = evaluate(run, EvalSettings{config_.goal_tolerance_m});
       std::error_code ec;
       std::filesystem::path dir =
         run_folder(config_.record_dir, ++runs_written_, run.trajectory_id, utc_stamp());
       const std::filesystem::path absolute = std::filesystem::absolute(dir, ec);
       dir = ec ? dir : absolute.lexically_normal();
       write_run_folder(dir, run, report);
-      std::string how = "finished";
-      if (!report.finished.value_or(false)) {
-        how = "not finished (" + report.reason + ")";
+      if (report.finished.value_or(false)) {
+        ctx_->log().info("{} -> {}", report_summary(report), dir.string());
+      } else {
+        ctx_->log().warn("{} -> {}", report_summary(report), dir.string());
       }
-      ctx_->log().info("trajectory {} ({}) {}: rms {:.3f} mm, max {:.3f} mm, {:.2f} s, {} samples "
-                       "-> {}", report.trajectory_id, report.controller, how, report.rms_mm,
-                       report.max_mm, report.duration_s.value_or(0.0), report.samples,
-                       dir.string());
       return true;
     } catch (const std::exception& e) {
       ctx_->log().error("trajectory {}: {}", run.trajectory_id, e.what());

@@ -13,8 +13,12 @@
 #include <string>
 #include <vector>
 
+#include "text.hpp"
+
 namespace airpath::eval {
 namespace {
+
+using internal::fixed;
 
 constexpr double kMmPerM = 1000.0;
 constexpr double kMinTickSpacingPx = 80.0;  // room for a label like "-12500" between ticks
@@ -51,12 +55,6 @@ std::string tick_label(double value_mm, double tick_mm) {
   }
   std::array<char, 48> buf{};
   std::snprintf(buf.data(), buf.size(), "%.*f", decimals, value_mm);
-  return buf.data();
-}
-
-std::string fixed(double v, int decimals) {
-  std::array<char, 48> buf{};
-  std::snprintf(buf.data(), buf.size(), "%.*f", decimals, v);
   return buf.data();
 }
 
@@ -166,23 +164,27 @@ void draw_legend(cv::Mat& img, const PlotFrame& f, std::span<const Vec2> planned
   put_text(img, "actual", {x1 + 10, row2}, 0.5, 0.0, true);
 }
 
-std::string title(const RunData& run, const Report& r) {
-  std::string t = run.controller.empty() ? std::string("run") : run.controller;
-  if (run.trajectory_id != 0) {
-    t += ", trajectory " + std::to_string(run.trajectory_id);
+}  // namespace
+
+std::string plot_title(const Report& r) {
+  std::string t;
+  if (r.finished && !*r.finished) {
+    t = "UNFINISHED (" + (r.reason.empty() ? std::string("no reason given") : r.reason) + ", " +
+        fixed(100.0 * r.completion, 0) + " % of the path): ";
+  }
+  t += r.controller.empty() ? std::string("run") : r.controller;
+  if (r.trajectory_id != 0) {
+    t += ", trajectory " + std::to_string(r.trajectory_id);
   }
   t += ": RMS " + fixed(r.rms_mm, 3) + " mm, max " + fixed(r.max_mm, 3) + " mm";
+  if (r.tracking_rms_mm) {
+    t += ", tracking " + fixed(*r.tracking_rms_mm, 1) + " mm";
+  }
   if (r.duration_s) {
     t += ", " + fixed(*r.duration_s, 2) + " s";
   }
-  if (r.finished && !*r.finished) {
-    t += " (not finished: " + (r.reason.empty() ? std::string("no reason given") : r.reason) +
-         ")";
-  }
   return t;
 }
-
-}  // namespace
 
 Vec2 PlotFrame::to_pixel(Vec2 p_m) const {
   const double bottom = kHeightPx - kBottomPx;
@@ -233,7 +235,12 @@ void write_plot(const std::filesystem::path& path, const RunData& run, const Rep
   draw_series(img, frame, planned, kRed, kPlannedThicknessPx);
   draw_series(img, frame, actual, kBlue, kActualThicknessPx);
   draw_legend(img, frame, planned, actual);
-  put_text(img, title(run, report), {PlotFrame::kWidthPx / 2, 30}, kTitleScale, 0.5, false);
+  // A long title (an unfinished run's) is drawn smaller rather than cut off.
+  const std::string text = plot_title(report);
+  int baseline = 0;
+  const double width_px = cv::getTextSize(text, kFont, kTitleScale, 1, &baseline).width;
+  const double scale = std::min(kTitleScale, kTitleScale * (PlotFrame::kWidthPx - 20) / width_px);
+  put_text(img, text, {PlotFrame::kWidthPx / 2, 30}, scale, 0.5, false);
   bool ok = false;
   std::string why = "the PNG encoder failed";
   try {

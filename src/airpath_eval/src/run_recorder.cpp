@@ -66,14 +66,25 @@ RunRecorder::StatusEffect RunRecorder::on_status(const FollowerUpdate& u) {
 
 bool RunRecorder::on_pose(int64_t stamp_ns, double x_m, double y_m, double yaw_rad,
                           uint32_t source) {
+  return record(&RunData::actual, stamp_ns, x_m, y_m, yaw_rad, source);
+}
+
+bool RunRecorder::on_measured_pose(int64_t stamp_ns, double x_m, double y_m, double yaw_rad,
+                                   uint32_t source) {
+  return record(&RunData::measured, stamp_ns, x_m, y_m, yaw_rad, source);
+}
+
+bool RunRecorder::record(std::vector<ActualSample> RunData::*series, int64_t stamp_ns,
+                         double x_m, double y_m, double yaw_rad, uint32_t source) {
   if (!run_ || stamp_ns < run_->start_ns || !std::isfinite(x_m) || !std::isfinite(y_m)) {
     return false;
   }
+  std::vector<ActualSample>& samples = (*run_).*series;
   const double t_s = static_cast<double>(stamp_ns - run_->start_ns) * 1e-9;
-  if (!run_->actual.empty() && t_s <= run_->actual.back().t_s) {
+  if (!samples.empty() && t_s <= samples.back().t_s) {
     return false;  // the same pose again (or out of order)
   }
-  run_->actual.push_back({t_s, x_m, y_m, yaw_rad, source});
+  samples.push_back({t_s, x_m, y_m, yaw_rad, source});
   return true;
 }
 

@@ -75,6 +75,34 @@ TEST_F(EvalCli, reports_a_known_offset_as_json) {
   EXPECT_NEAR(j["goal_error_mm"].get<double>(), std::hypot(100.0, 3.0), 1e-6);
   EXPECT_EQ(j["controller"], "seed_arc");
   EXPECT_TRUE(j["finished"].is_null());  // offline: unknown
+  // Offline the trajectory starts at the first motion (t = 0.5 s, x = 0.1 m): the plan is then
+  // 100 mm behind the robot at every sample, and 3 mm beside it.
+  EXPECT_NEAR(j["tracking_rms_mm"].get<double>(), std::hypot(100.0, 3.0), 1e-6);
+  EXPECT_NEAR(j["heading_rms_deg"].get<double>(), 0.0, 1e-12);
+  EXPECT_NEAR(j["moving_rms_mm"].get<double>(), 3.0, 1e-9);
+  EXPECT_NEAR(j["completion"].get<double>(), 0.9, 1e-9);
+  EXPECT_NEAR(j["time_ratio"].get<double>(), 4.0 / 5.0, 1e-9);  // moving 0.5 .. 4.5 s of 5 s
+  EXPECT_NEAR(j["goal_tolerance_mm"].get<double>(), 10.0, 1e-12);
+  EXPECT_FALSE(j.contains("measured"));
+}
+
+// The time-synchronous figures need t_s on both sides and the actual heading: a file without
+// such a column is one line naming it and the header's line, exit code 2.
+TEST_F(EvalCli, rejects_files_without_the_time_or_heading_columns) {
+  write_line_files();
+  const std::string untimed = tmp_.file("untimed.csv", "# no times\nx_m,y_m,yaw_rad\n0,0,0\n");
+  EXPECT_EQ(run("--planned " + planned_ + " --actual " + untimed), 2);
+  EXPECT_EQ(err_, "airpath eval: " + untimed + ":2: the header has no column 't_s' (needed for "
+                  "tracking_rms_mm, heading_rms_deg, moving_rms_mm, time_ratio)\n");
+  EXPECT_EQ(out_, "");
+  const std::string headless = tmp_.file("headless.csv", "t_s,x_m,y_m\n0,0,0\n");
+  EXPECT_EQ(run("--planned " + planned_ + " --actual " + headless), 2);
+  EXPECT_EQ(err_.rfind("airpath eval: " + headless + ":1: the header has no column 'yaw_rad'", 0),
+            0u) << err_;
+  const std::string plan = tmp_.file("plan.csv", "x_m,y_m\n0,0\n1,0\n");
+  EXPECT_EQ(run("--planned " + plan + " --actual " + actual_), 2);
+  EXPECT_EQ(err_.rfind("airpath eval: " + plan + ":1: the header has no column 't_s'", 0), 0u)
+    << err_;
 }
 
 // --report writes the same JSON as stdout; --plot writes the figure.

@@ -51,8 +51,10 @@ TEST(Evaluate, gives_the_offset_of_points_beside_a_straight_plan) {
   EXPECT_NEAR(r.goal_error_mm, std::hypot(100.0, 3.0), 1e-9);
   EXPECT_EQ(r.controller, "tracking");
   EXPECT_EQ(r.trajectory_id, 4u);
+  // The follower said FINISHED, but the last pose is 100 mm from the end (tolerance 10 mm).
   ASSERT_TRUE(r.finished.has_value());
-  EXPECT_TRUE(*r.finished);
+  EXPECT_FALSE(*r.finished);
+  EXPECT_EQ(r.reason, "goal not reached");
   EXPECT_EQ(r.actual_source, "ground_truth");
 }
 
@@ -130,11 +132,20 @@ TEST(ReportJson, lists_the_fields_in_a_stable_order) {
   const std::vector<std::string> expected{
     "rms_mm", "max_mm", "mean_mm", "duration_s", "path_length_m", "actual_length_m",
     "goal_error_mm", "samples", "controller", "settings", "trajectory_id", "finished", "reason",
-    "actual_source"};
+    "actual_source", "tracking_rms_mm", "heading_rms_deg", "moving_rms_mm", "completion",
+    "time_ratio", "goal_tolerance_mm"};
   EXPECT_EQ(keys, expected);
   EXPECT_NEAR(j["rms_mm"].get<double>(), 3.0, 1e-9);
   EXPECT_TRUE(j["duration_s"].is_null());
   EXPECT_TRUE(j["finished"].is_null());
+  // Without sample times the time-synchronous figures are unknown; the others are not.
+  EXPECT_TRUE(j["tracking_rms_mm"].is_null());
+  EXPECT_TRUE(j["moving_rms_mm"].is_null());
+  EXPECT_TRUE(j["time_ratio"].is_null());
+  EXPECT_NEAR(j["heading_rms_deg"].get<double>(), 0.0, 1e-12);
+  EXPECT_NEAR(j["completion"].get<double>(), 0.9, 1e-9);  // x reaches 0.9 of the 1 m line
+  EXPECT_NEAR(j["goal_tolerance_mm"].get<double>(), 10.0, 1e-12);
+  EXPECT_FALSE(j.contains("measured"));  // one source recorded
   EXPECT_EQ(j["samples"].get<int>(), 81);
   EXPECT_EQ(j["trajectory_id"].get<int>(), 4);
   std::vector<std::string> setting_keys;
@@ -208,4 +219,258 @@ TEST(RunFolder, numbers_later_runs_and_never_reuses_a_stamped_folder) {
   EXPECT_EQ(run_folder("", 2, 7, "20261217-120000"),
             std::filesystem::path("runs/20261217-120000-traj7-2"));
   std::filesystem::current_path(cwd);
+}
+
+// The run-score figures: runs along the 1 m plan of straight_plan() (0.2 m/s, so 5 s), sampled
+// every 0.05 s with t_s from the first FOLLOWING (start_ns set), unless a test says otherwise.
+namespace {
+
+using airpath::eval::EvalSettings;
+using airpath::eval::PlannedSample;
+using airpath::eval::Vec2;
+
+constexpr double kStep = 0.05;
+
+// Samples at t = from_s, from_s + kStep, ..., to_s at 'position'(t) with heading 'yaw'(t).
+template <class Position, class Yaw>
+std::vector<ActualSample> sampled(double from_s, double to_s, Position position, Yaw yaw) {
+  std::vector<ActualSample> out;
+  const int n = static_cast<int>(std::lround((to_s - from_s) / kStep));
+  for (int i = 0; i <= n; ++i) {
+    const double t = from_s + kStep * i;
+    const Vec2 p = position(t);
+    out.push_back({t, p.x, p.y, yaw(t), 0});
+  }
+  return out;
+}
+
+template <class Position>
+std::vector<ActualSample> sampled(double from_s, double to_s, Position position) {
+  return sampled(from_s, to_s, position, [](double) { return 0.0; });
+}
+
+RunData timed_run(std::vector<ActualSample> actual) {
+  RunData run;
+  run.trajectory_id = 7;
+  run.controller = "tracking";
+  run.actual_source = "ground_truth";
+  run.start_ns = 1'000'000'000;
+  run.end_ns = 7'000'000'000;
+  run.finished = true;
+  run.planned = straight_plan();
+  run.actual = std::move(actual);
+  return run;
+}
+
+// A full circle of radius 0.5 m from the origin heading +x, left turn, back to the origin:
+// samples 5 mm apart with the planner's heading and times at 0.2 m/s.
+std::vector<PlannedSample> loop_plan() {
+  constexpr double kR = 0.5;
+  const int n = static_cast<int>(std::lround(2.0 * M_PI * kR / 0.005));
+  std::vector<PlannedSample> out;
+  for (int i = 0; i <= n; ++i) {
+    const double s = 2.0 * M_PI * kR * i / n;
+    const double th = s / kR;
+    out.push_back({s, s / 0.2, kR * std::sin(th), kR * (1.0 - std::cos(th)), th, 1.0 / kR, 0.2});
+  }
+  return out;
+}
+
+}  // namespace
+
+// On time, 3 mm beside the plan: every distance, in space and in time, is 3 mm; the whole path
+// is done in the planned 5 s, at the goal (3 mm < 10 mm): finished.
+TEST(RunScore, an_offset_run_on_time_scores_its_offset_everywhere) {
+  const Report r = evaluate(
+    timed_run(sampled(0.0, 5.0, [](double t) { return Vec2{0.2 * t, 0.003}; })));
+  EXPECT_NEAR(r.rms_mm, 3.0, 1e-9);
+  ASSERT_TRUE(r.tracking_rms_mm && r.moving_rms_mm && r.heading_rms_deg && r.time_ratio);
+  EXPECT_NEAR(*r.tracking_rms_mm, 3.0, 1e-9);
+  EXPECT_NEAR(*r.moving_rms_mm, 3.0, 1e-9);
+  EXPECT_NEAR(*r.heading_rms_deg, 0.0, 1e-12);
+  EXPECT_NEAR(r.completion, 1.0, 1e-12);
+  EXPECT_NEAR(*r.time_ratio, 1.0, 1e-9);  // moving from t = 0 to 5 s, planned 5 s
+  ASSERT_TRUE(r.finished);
+  EXPECT_TRUE(*r.finished);
+  EXPECT_EQ(r.reason, "");
+  EXPECT_NEAR(r.goal_tolerance_mm, 10.0, 1e-12);
+}
+
+// On the curve but 0.5 s late (0.2 m/s x 0.5 s = 100 mm behind where the plan is at every
+// sample between 0.5 and 5 s): rms ~0 but tracking 100 mm. Offline (no FOLLOWING stamp) the
+// trajectory starts at the first motion, t = 0.5 s, and the same run is on time.
+TEST(RunScore, a_lagging_robot_on_the_curve_has_rms_0_but_a_large_tracking_error) {
+  RunData run = timed_run(sampled(0.5, 5.0, [](double t) { return Vec2{0.2 * (t - 0.5), 0.0}; }));
+  const Report late = evaluate(run);
+  EXPECT_NEAR(late.rms_mm, 0.0, 1e-9);
+  ASSERT_TRUE(late.tracking_rms_mm);
+  EXPECT_NEAR(*late.tracking_rms_mm, 100.0, 1e-6);
+  run.start_ns = run.end_ns = 0;
+  const Report offline = evaluate(run);
+  ASSERT_TRUE(offline.tracking_rms_mm);
+  EXPECT_NEAR(*offline.tracking_rms_mm, 0.0, 1e-6);
+}
+
+// Stopped at half the path (0.5 m in 2.5 s, then at rest until 5 s) although the follower
+// said FINISHED: completion 0.5, 500 mm from the goal, not finished; moving 2.5 s of 5 s.
+TEST(RunScore, a_run_stopped_at_half_the_path_is_half_complete_and_unfinished) {
+  const Report r = evaluate(timed_run(
+    sampled(0.0, 5.0, [](double t) { return Vec2{0.2 * std::min(t, 2.5), 0.0}; })));
+  EXPECT_NEAR(r.completion, 0.5, 1e-9);
+  EXPECT_NEAR(r.goal_error_mm, 500.0, 1e-9);
+  ASSERT_TRUE(r.finished);
+  EXPECT_FALSE(*r.finished);
+  EXPECT_EQ(r.reason, "goal not reached");
+  ASSERT_TRUE(r.time_ratio);
+  EXPECT_NEAR(*r.time_ratio, 2.5 / 5.0, 1e-9);
+  EXPECT_NEAR(r.rms_mm, 0.0, 1e-9);  // the old score: perfect
+  // A tolerance wider than 500 mm takes that as the goal: finished.
+  EXPECT_TRUE(*evaluate(timed_run(sampled(0.0, 5.0, [](double t) {
+                          return Vec2{0.2 * std::min(t, 2.5), 0.0};
+                        })), EvalSettings{0.6}).finished);
+}
+
+// At rest 5 mm beside the plan for the first 50 samples (0 .. 2.45 s), then driving 1 mm
+// beside it (51 samples, 2.5 .. 5 s): moving_rms 1 mm, rms sqrt((50 x 25 + 51 x 1) / 101);
+// moving from 2.45 s (the start of the first moving step) to 5 s.
+TEST(RunScore, moving_rms_leaves_out_the_samples_at_rest) {
+  std::vector<ActualSample> actual =
+    sampled(0.0, 2.45, [](double) { return Vec2{0.2, 0.005}; });
+  const std::vector<ActualSample> driving =
+    sampled(2.5, 5.0, [](double t) { return Vec2{0.2 + 0.8 * (t - 2.5) / 2.5, 0.001}; });
+  actual.insert(actual.end(), driving.begin(), driving.end());
+  ASSERT_EQ(actual.size(), 101u);
+  const Report r = evaluate(timed_run(actual));
+  ASSERT_TRUE(r.moving_rms_mm && r.time_ratio);
+  EXPECT_NEAR(*r.moving_rms_mm, 1.0, 1e-9);
+  EXPECT_NEAR(r.rms_mm, std::sqrt((50.0 * 25.0 + 51.0) / 101.0), 1e-9);
+  EXPECT_NEAR(*r.time_ratio, (5.0 - 2.45) / 5.0, 1e-9);
+}
+
+// Turning on the spot (10 mrad every 0.05 s = 0.2 rad/s) is motion; a robot that never moves
+// or turns has no moving_rms and no time ratio.
+TEST(RunScore, turning_on_the_spot_is_motion_and_standing_still_is_not) {
+  const Report turning = evaluate(timed_run(
+    sampled(0.0, 1.0, [](double) { return Vec2{0.0, 0.002}; }, [](double t) { return 0.2 * t; })));
+  ASSERT_TRUE(turning.moving_rms_mm && turning.time_ratio);
+  EXPECT_NEAR(*turning.moving_rms_mm, 2.0, 1e-9);
+  EXPECT_NEAR(*turning.time_ratio, 1.0 / 5.0, 1e-9);
+  const Report still =
+    evaluate(timed_run(sampled(0.0, 1.0, [](double) { return Vec2{0.0, 0.002}; })));
+  EXPECT_FALSE(still.moving_rms_mm);
+  EXPECT_FALSE(still.time_ratio);
+  EXPECT_NEAR(still.completion, 0.0, 1e-12);
+}
+
+// Heading 0.1 rad off the line (once written as 2 pi + 0.1): 0.1 rad = 5.7296 degrees, with
+// the planner's yaw_rad and, without it, the direction of the planned polyline.
+TEST(RunScore, heading_error_is_against_the_planned_tangent) {
+  RunData run = timed_run(sampled(0.0, 5.0, [](double t) { return Vec2{0.2 * t, 0.0}; },
+                                  [](double t) { return t < 2.5 ? 0.1 : 2.0 * M_PI + 0.1; }));
+  ASSERT_TRUE(evaluate(run).heading_rms_deg);
+  EXPECT_NEAR(*evaluate(run).heading_rms_deg, 0.1 * 180.0 / M_PI, 1e-9);
+  for (PlannedSample& p : run.planned) {
+    p.yaw_rad = std::nan("");
+  }
+  EXPECT_NEAR(*evaluate(run).heading_rms_deg, 0.1 * 180.0 / M_PI, 1e-9);
+  for (ActualSample& a : run.actual) {
+    a.yaw_rad = std::nan("");
+  }
+  EXPECT_FALSE(evaluate(run).heading_rms_deg);
+}
+
+// On the loop, 0.05 rad off its tangent all the way round: the planner's heading between
+// samples gives 0.05 rad (the chord's direction alone would be up to 5 mrad off).
+TEST(RunScore, heading_error_follows_a_curved_plan) {
+  RunData run = timed_run({});
+  run.planned = loop_plan();
+  run.actual = sampled(0.0, 15.7, [](double t) {
+    const double th = 0.4 * t + 0.0013;  // between the planned samples
+    return Vec2{0.5 * std::sin(th), 0.5 * (1.0 - std::cos(th))};
+  }, [](double t) { return 0.4 * t + 0.0013 + 0.05; });
+  const Report r = evaluate(run);
+  ASSERT_TRUE(r.heading_rms_deg);
+  EXPECT_NEAR(*r.heading_rms_deg, 0.05 * 180.0 / M_PI, 0.01);
+}
+
+// Completion follows the path: waiting 10 mm behind the start of a closed loop (right beside
+// its end) is 0, not 1; driving the loop once round is 1.
+TEST(RunScore, completion_is_monotone_progress_not_the_nearest_point) {
+  RunData run = timed_run({});
+  run.planned = loop_plan();
+  run.actual = sampled(0.0, 2.0, [](double) { return Vec2{-0.01, 0.0001}; });
+  EXPECT_NEAR(evaluate(run).completion, 0.0, 1e-9);
+  run.actual = sampled(0.0, 15.75, [](double t) {  // 0.4 rad/s x 15.75 s > 2 pi
+    const double th = std::min(0.4 * t, 2.0 * M_PI);
+    return Vec2{0.5 * std::sin(th), 0.5 * (1.0 - std::cos(th))};
+  });
+  EXPECT_NEAR(evaluate(run).completion, 1.0, 1e-9);
+}
+
+// Only FINISHED without a reason, at the goal, is finished; an unknown status stays unknown.
+TEST(RunScore, finished_needs_the_followers_finish_and_the_goal) {
+  RunData run = timed_run(sampled(0.0, 5.0, [](double t) { return Vec2{0.2 * t, 0.0}; }));
+  EXPECT_TRUE(*evaluate(run).finished);
+  run.reason = "goal not reached";  // the follower's own goal timeout
+  EXPECT_FALSE(*evaluate(run).finished);
+  run.reason = "bumper";
+  run.finished = false;
+  EXPECT_FALSE(*evaluate(run).finished);
+  EXPECT_EQ(evaluate(run).reason, "bumper");
+  run.finished.reset();
+  run.reason.clear();
+  EXPECT_FALSE(evaluate(run).finished.has_value());
+  // 0.011 m from the end: outside the default 0.01 m, inside 0.02 m.
+  run.finished = true;
+  run.actual.back().y_m = 0.011;
+  EXPECT_FALSE(*evaluate(run).finished);
+  EXPECT_TRUE(*evaluate(run, EvalSettings{0.02}).finished);
+}
+
+// The follower's own pose is scored beside the ground truth, under 'measured'.
+TEST(RunScore, scores_the_measured_pose_beside_the_ground_truth) {
+  RunData run = timed_run(sampled(0.0, 5.0, [](double t) { return Vec2{0.2 * t, 0.001}; }));
+  run.measured = sampled(0.0, 4.0, [](double t) { return Vec2{0.2 * t, -0.002}; });
+  const Report r = evaluate(run);
+  EXPECT_NEAR(r.rms_mm, 1.0, 1e-9);
+  ASSERT_TRUE(r.measured);
+  EXPECT_NEAR(r.measured->rms_mm, 2.0, 1e-9);
+  EXPECT_EQ(r.measured->samples, 81u);
+  EXPECT_NEAR(r.measured->completion, 0.8, 1e-9);
+  ASSERT_TRUE(r.measured->tracking_rms_mm);
+  EXPECT_NEAR(*r.measured->tracking_rms_mm, 2.0, 1e-9);
+  const auto j = nlohmann::ordered_json::parse(report_json(r));
+  EXPECT_NEAR(j["rms_mm"].get<double>(), 1.0, 1e-9);  // the ground truth stays on top
+  std::vector<std::string> keys;
+  for (const auto& [key, value] : j["measured"].items()) {
+    keys.push_back(key);
+  }
+  EXPECT_EQ(keys, (std::vector<std::string>{"rms_mm", "max_mm", "mean_mm", "actual_length_m",
+                                            "goal_error_mm", "samples", "tracking_rms_mm",
+                                            "heading_rms_deg", "moving_rms_mm", "completion",
+                                            "time_ratio"}));
+  EXPECT_NEAR(j["measured"]["rms_mm"].get<double>(), 2.0, 1e-9);
+  EXPECT_NEAR(j["measured"]["time_ratio"].get<double>(), 4.0 / 5.0, 1e-9);
+  // measured.csv goes into the folder, in actual.csv's format.
+  const TempDir tmp("measured");
+  airpath::eval::write_run_folder(tmp.path(), run, r);
+  std::ifstream in(tmp.path() / "measured.csv");
+  const auto back = airpath::eval::read_actual_csv(in, "measured.csv");
+  ASSERT_EQ(back.size(), run.measured.size());
+  EXPECT_EQ(back[3].y_m, -0.002);
+  EXPECT_EQ(slurp(tmp.path() / "measured.csv").substr(0, 20), "t_s,x_m,y_m,yaw_rad\n");
+}
+
+// The log line of a run that did not finish says so first.
+TEST(RunScore, the_summary_of_an_unfinished_run_starts_with_unfinished) {
+  const Report half = evaluate(timed_run(
+    sampled(0.0, 5.0, [](double t) { return Vec2{0.2 * std::min(t, 2.5), 0.0}; })));
+  const std::string line = airpath::eval::report_summary(half);
+  EXPECT_EQ(line.rfind("UNFINISHED: trajectory 7 (tracking) goal not reached: completion 0.500, "
+                       "goal error 500.0 mm, rms 0.000 mm", 0), 0u) << line;
+  const Report done =
+    evaluate(timed_run(sampled(0.0, 5.0, [](double t) { return Vec2{0.2 * t, 0.0}; })));
+  const std::string ok = airpath::eval::report_summary(done);
+  EXPECT_EQ(ok.rfind("trajectory 7 (tracking) finished: rms 0.000 mm", 0), 0u) << ok;
+  EXPECT_EQ(ok.find("UNFINISHED"), std::string::npos) << ok;
 }

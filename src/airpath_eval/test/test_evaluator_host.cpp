@@ -27,7 +27,9 @@ namespace {
 
 constexpr dds_domainid_t kDomain = 71;
 constexpr double kOffsetM = 0.004;
+constexpr double kMeasuredOffsetM = -0.002;  // robot/pose, the follower's estimate
 constexpr int kPoses = 50;
+constexpr int kAtGoal = 6;
 
 // A host with one evaluator on a thread; exit_code() waits for it to stop by itself.
 class EvaluatorHost {
@@ -66,7 +68,9 @@ class EvaluatorHost {
 };
 
 // Plays a follower: trajectory 9 along x (1 m, 5 mm steps), FOLLOWING, kPoses ground-truth
-// poses kOffsetM beside it at 50 Hz, then 'end' (or nothing when 'end' is IDLE).
+// poses kOffsetM beside it from x = 0.1 m to its end (the last kAtGoal at rest there) at 50 Hz
+// (each with a robot/pose
+// kMeasuredOffsetM beside it), then 'end' (or nothing when 'end' is IDLE).
 class FakeFollower {
  public:
   FakeFollower()
@@ -75,7 +79,8 @@ class FakeFollower {
     strand_(exec_.create_strand("test")),
     trajectory_(participant_, "plan/trajectory", airpath::core::qos_profile("latched"), &clock_),
     status_(participant_, "control/status", airpath::core::qos_profile("state"), &clock_),
-    truth_(participant_, "sim/ground_truth", airpath::core::qos_profile("sensor"), &clock_) {
+    truth_(participant_, "sim/ground_truth", airpath::core::qos_profile("sensor"), &clock_),
+    measured_(participant_, "robot/pose", airpath::core::qos_profile("pose"), &clock_) {
     for (int i = 0; i <= 200; ++i) {
       const double s = 0.005 * i;
       points_.push_back({s, s / 0.2, s, 0.0, 0.0, 0.0, 0.2, 0.0});
@@ -87,7 +92,7 @@ class FakeFollower {
     auto timer = exec_.add_timer(strand_, 20'000'000, [&] {
       if (tick == 0) {
         if (trajectory_.matched_readers() == 0 || status_.matched_readers() == 0 ||
-            truth_.matched_readers() == 0) {
+            truth_.matched_readers() == 0 || measured_.matched_readers() == 0) {
           return;  // the evaluator is not up yet
         }
         write_trajectory();
@@ -96,7 +101,8 @@ class FakeFollower {
         ASSERT_EQ(dds_wait_for_acks(trajectory_.get(), DDS_SECS(10)), DDS_RETCODE_OK);
         ASSERT_EQ(dds_wait_for_acks(status_.get(), DDS_SECS(10)), DDS_RETCODE_OK);
       } else if (tick <= kPoses) {
-        write_pose(0.1 + 0.8 * (tick - 1) / (kPoses - 1));
+        // The last kAtGoal poses at rest at the end, so the goal is seen even if one is lost.
+        write_pose(0.1 + 0.9 * std::min(tick - 1, kPoses - kAtGoal) / (kPoses - kAtGoal));
       } else {
         if (end != msg::FollowerState::airpath_msg_FOLLOWER_IDLE) {
           write_status(end, reason);
@@ -158,6 +164,9 @@ class FakeFollower {
     p.y_m = kOffsetM;
     p.source = airpath_msg_POSE_SOURCE_GROUND_TRUTH;
     truth_.write(p);
+    p.y_m = kMeasuredOffsetM;
+    p.source = airpath_msg_POSE_SOURCE_FUSED;
+    measured_.write(p);
   }
 
   airpath::core::Clock clock_;
@@ -167,6 +176,7 @@ class FakeFollower {
   Writer<msg::Trajectory> trajectory_;
   Writer<msg::FollowerStatus> status_;
   Writer<msg::Pose2D> truth_;
+  Writer<msg::Pose2D> measured_;
   std::vector<msg::TrajectoryPoint> points_;
 };
 
@@ -209,6 +219,23 @@ TEST(EvaluatorHost, writes_the_run_folder_and_exits_0_when_the_follower_finishes
   EXPECT_EQ(data_rows(dir / "planned.csv"), follower.planned_points());
   EXPECT_EQ(data_rows(dir / "actual.csv"), static_cast<size_t>(samples));
   EXPECT_TRUE(std::filesystem::is_regular_file(dir / "plot.png"));
+  // The run scores: to the end of the path (the last pose may be lost: best effort), about
+  // five times faster than planned (1 s of 5 s), so far ahead of the plan in time.
+  EXPECT_GT(r["completion"].get<double>(), 0.9);
+  EXPECT_LE(r["completion"].get<double>(), 1.0);
+  EXPECT_GT(r["tracking_rms_mm"].get<double>(), 100.0);
+  EXPECT_NEAR(r["heading_rms_deg"].get<double>(), 0.0, 1e-9);
+  EXPECT_NEAR(r["moving_rms_mm"].get<double>(), kOffsetM * 1000.0, 1e-6);
+  EXPECT_GT(r["time_ratio"].get<double>(), 0.05);  // 0.9 s of 5 s; loose: a loaded machine
+  EXPECT_LT(r["time_ratio"].get<double>(), 4.0);
+  EXPECT_NEAR(r["goal_tolerance_mm"].get<double>(), 10.0, 1e-12);
+  // The follower's own pose, scored beside the ground truth (keep-last-1: few, if any, lost).
+  ASSERT_TRUE(r.contains("measured")) << r.dump(2);
+  EXPECT_NEAR(r["measured"]["rms_mm"].get<double>(), -kMeasuredOffsetM * 1000.0, 1e-6);
+  const int measured = r["measured"]["samples"].get<int>();
+  EXPECT_GT(measured, kPoses / 2);
+  EXPECT_LE(measured, kPoses);
+  EXPECT_EQ(data_rows(dir / "measured.csv"), static_cast<size_t>(measured));
 }
 
 // STOPPED on a fault (no settle time): not finished, the follower's reason, exit code 1.

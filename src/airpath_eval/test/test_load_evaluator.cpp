@@ -28,11 +28,14 @@ TEST(LoadEvaluator, index_loads_the_type_and_describes_its_parameters) {
     names.push_back(p.name);
   }
   EXPECT_EQ(names, (std::vector<std::string>{"actual_source", "robot_id", "record_dir",
-                                             "settle_s", "exit_when_done", "timeout_s"}));
+                                             "settle_s", "exit_when_done", "timeout_s",
+                                             "goal_tolerance_m"}));
   EXPECT_EQ(params[0].default_value, "ground_truth");
   EXPECT_EQ(params[3].unit, "s");
   EXPECT_EQ(params[3].default_value, "0.5");
   EXPECT_EQ(params[4].default_value, "false");
+  EXPECT_EQ(params[6].unit, "m");
+  EXPECT_EQ(params[6].default_value, "0.01");
 }
 
 // Bad parameters stop at validation with a message that names the problem.
@@ -43,6 +46,7 @@ TEST(LoadEvaluator, bad_parameters_are_rejected_before_anything_starts) {
     {"{robot_id: -1}", "robot_id"},
     {"{settle_s: -0.1}", "settle_s"},
     {"{timeout_s: .nan}", "timeout_s"},
+    {"{goal_tolerance_m: -0.001}", "goal_tolerance_m must be 0..10 m"},
     {"{record: /tmp/x}", "unknown parameter 'record'"},
   };
   for (const auto& [params, word] : cases) {

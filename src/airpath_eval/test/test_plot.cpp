@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 #include <string>
 #include <vector>
 
@@ -157,4 +158,48 @@ TEST(WritePlot, names_the_file_it_cannot_write) {
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("/nonexistent_dir/plot.png"), std::string::npos);
   }
+}
+
+// The title of a run that did not finish says so first; a finished run's does not.
+TEST(WritePlot, titles_an_unfinished_run_unfinished_first) {
+  airpath::eval::Report r;
+  r.controller = "tracking";
+  r.trajectory_id = 3;
+  r.rms_mm = 10.5;
+  r.max_mm = 20.25;
+  r.completion = 0.62;
+  r.duration_s = 120.0;
+  r.finished = false;
+  r.reason = "goal not reached";
+  EXPECT_EQ(airpath::eval::plot_title(r),
+            "UNFINISHED (goal not reached, 62 % of the path): tracking, trajectory 3: RMS 10.500 "
+            "mm, max 20.250 mm, 120.00 s");
+  r.finished = true;
+  r.reason.clear();
+  r.tracking_rms_mm = 3.24;
+  EXPECT_EQ(airpath::eval::plot_title(r),
+            "tracking, trajectory 3: RMS 10.500 mm, max 20.250 mm, tracking 3.2 mm, 120.00 s");
+  r.finished.reset();  // offline: unknown, so not called unfinished
+  EXPECT_EQ(airpath::eval::plot_title(r).rfind("tracking,", 0), 0u);
+}
+
+// The long title of an unfinished run fits the image: drawn in the title band, clear of the
+// left and right edges.
+TEST(WritePlot, fits_a_long_title_into_the_image) {
+  const TempDir tmp("plot_title");
+  RunData run;
+  run.controller = "pure_pursuit_with_a_long_name";
+  run.trajectory_id = 123456;
+  run.finished = true;
+  run.planned = straight_plan();
+  run.actual = offset_run(0.003);  // 100 mm short of the end: unfinished
+  const airpath::eval::Report report = airpath::eval::evaluate(run);
+  ASSERT_EQ(airpath::eval::plot_title(report).rfind("UNFINISHED (goal not reached, 90 % ", 0), 0u);
+  const cv::Mat img = plot(run, tmp);
+  cv::Mat gray;
+  cv::cvtColor(img(cv::Rect(0, 5, PlotFrame::kWidthPx, 35)), gray, cv::COLOR_BGR2GRAY);
+  const cv::Mat dark = gray < 128;
+  EXPECT_GT(cv::countNonZero(dark), 300);
+  EXPECT_EQ(cv::countNonZero(dark(cv::Rect(0, 0, 8, 35))), 0);
+  EXPECT_EQ(cv::countNonZero(dark(cv::Rect(PlotFrame::kWidthPx - 8, 0, 8, 35))), 0);
 }

@@ -158,3 +158,21 @@ TEST(RunRecorder, ignores_the_heartbeat_of_a_run_already_written) {
   // A new trajectory starts a run as usual.
   EXPECT_TRUE(r.on_status(status(State::kFollowing, 2, kStart + 33 * kSecond)).started);
 }
+
+// The follower's own pose goes into 'measured', on the run's time base, apart from 'actual'.
+TEST(RunRecorder, records_the_measured_pose_beside_the_actual_one) {
+  RunRecorder r("ground_truth");
+  EXPECT_FALSE(r.on_measured_pose(kStart, 0.0, 0.0, 0.0, 3));  // no run yet
+  r.on_status(status(State::kFollowing, 1, kStart));
+  EXPECT_TRUE(r.on_pose(kStart + 20'000'000, 0.1, 0.0, 0.0, 4));
+  EXPECT_TRUE(r.on_measured_pose(kStart + 20'000'000, 0.1, 0.002, 0.0, 3));  // same stamp: ok
+  EXPECT_FALSE(r.on_measured_pose(kStart + 20'000'000, 0.1, 0.002, 0.0, 3));  // repeated
+  EXPECT_TRUE(r.on_measured_pose(kStart + 30'000'000, 0.2, 0.002, 0.0, 3));
+  const auto run = r.close();
+  ASSERT_TRUE(run);
+  ASSERT_EQ(run->actual.size(), 1u);
+  ASSERT_EQ(run->measured.size(), 2u);
+  EXPECT_NEAR(run->measured[1].t_s, 0.03, 1e-12);
+  EXPECT_EQ(run->measured[0].y_m, 0.002);
+  EXPECT_EQ(run->measured[0].source, 3u);
+}

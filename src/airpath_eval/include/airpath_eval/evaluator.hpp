@@ -18,7 +18,8 @@ namespace airpath::eval {
 ///
 /// Reads `plan/trajectory` (Trajectory, latched), `control/status` (FollowerStatus, state) and
 /// the actual path: `sim/ground_truth` (Pose2D, sensor) or `robot/pose` (Pose2D, pose), both
-/// base_link in map, filtered by robot_id. A run starts with FOLLOWING for a trajectory and
+/// base_link in map, filtered by robot_id; with ground_truth also `robot/pose`, the pose the
+/// follower used, scored beside it ('measured'). A run starts with FOLLOWING for a trajectory and
 /// takes the poses stamped from then on; FINISHED or STOPPED ends it, settle_s later (a timer)
 /// the folder is written and one line with RMS, maximum, duration and the folder is logged.
 /// With timeout_s, a run without an end that long after FOLLOWING is written as not finished
@@ -35,6 +36,7 @@ class Evaluator : public core::Component {
     double settle_s = 0.5;
     bool exit_when_done = false;
     double timeout_s = 0.0;
+    double goal_tolerance_m = EvalSettings{}.goal_tolerance_m;
 
     template <class A>
     void visit(A& a) {
@@ -49,6 +51,8 @@ class Evaluator : public core::Component {
         "stop the process after the first run folder (exit 0 finished, 1 otherwise)");
       a("timeout_s", timeout_s, "s",
         "write a not-finished report this long after FOLLOWING without an end (0: never)");
+      a("goal_tolerance_m", goal_tolerance_m, "m",
+        "report.json 'finished' needs the last actual pose this close to the planned end");
     }
     /// Throws ConfigError naming the first bad parameter.
     void validate() const;
@@ -75,6 +79,7 @@ class Evaluator : public core::Component {
   std::unique_ptr<core::Reader<msg::Trajectory>> trajectory_reader_;
   std::unique_ptr<core::Reader<msg::FollowerStatus>> status_reader_;
   std::unique_ptr<core::Reader<msg::Pose2D>> pose_reader_;
+  std::unique_ptr<core::Reader<msg::Pose2D>> measured_reader_;  ///< only with ground_truth
   std::unique_ptr<core::Timer> settle_timer_;
   std::unique_ptr<core::Timer> timeout_timer_;
 };

@@ -51,37 +51,94 @@ struct RunData {
   std::string reason;             ///< why it did not finish ("bumper", "timeout", ...)
   std::vector<PlannedSample> planned;
   std::vector<ActualSample> actual;
+  /// The follower's own pose (robot/pose) recorded beside a ground-truth 'actual', same time
+  /// base; empty when only one source was recorded (hardware, offline).
+  std::vector<ActualSample> measured;
 };
 
-/// The figures of a run (report.json).
-struct Report {
+/// How a run is judged: the evaluator's parameters that change its report.
+struct EvalSettings {
+  /// 'finished' needs the last actual pose this close to the planned end, m.
+  double goal_tolerance_m = 0.01;
+};
+
+/// Thresholds of "the robot moves" between two consecutive actual samples: at least one of
+/// them (moving_rms_mm, time_ratio and the offline tracking start).
+inline constexpr double kMovingSpeedMPerS = 0.001;   ///< |v| >= 1 mm/s
+inline constexpr double kMovingRateRadPerS = 0.001;  ///< |w| >= 1 mrad/s
+/// Half width of the arc-length window in which completion follows the actual path along the
+/// plan (plus twice the distance moved since the previous sample), so that progress cannot
+/// jump to another part of the curve that passes close by (a loop's start and end), m.
+inline constexpr double kProgressWindowM = 0.1;
+
+/// The figures of one driven path against the plan: report.json's top level for the actual
+/// path, its 'measured' object for the follower's own pose.
+struct PathMetrics {
   double rms_mm = 0.0;   ///< RMS of the shortest distance of each actual point to the plan
   double max_mm = 0.0;   ///< largest such distance
   double mean_mm = 0.0;  ///< mean of the distances
+  double actual_length_m = 0.0;  ///< length of the polyline through the actual samples
+  double goal_error_mm = 0.0;    ///< last actual position to the last planned sample
+  size_t samples = 0;            ///< actual samples evaluated
+  /// RMS distance of each actual sample (time t) to the planned position at t - t0 (t0: the
+  /// first FOLLOWING, t = 0 of the run; offline, the first motion); none without times.
+  std::optional<double> tracking_rms_mm;
+  /// RMS of the heading error against the planned tangent at the nearest point of the plan,
+  /// degrees; none without actual headings.
+  std::optional<double> heading_rms_deg;
+  /// rms_mm over the samples where the robot moves; none without times or motion.
+  std::optional<double> moving_rms_mm;
+  /// Largest arc length reached along the plan (monotone progress) over its length, 0..1.
+  double completion = 0.0;
+  /// From the first motion to rest at the end (or the last sample) over the planned duration;
+  /// none without times, without motion or without a planned duration.
+  std::optional<double> time_ratio;
+};
+
+/// The figures of a run (report.json): the actual path's PathMetrics and the run's facts.
+struct Report : PathMetrics {
   /// From the first actual sample to the end (FINISHED); without an end stamp, to the last
   /// sample; none when the samples carry no time.
   std::optional<double> duration_s;
   double path_length_m = 0.0;    ///< planned length (last s_m)
-  double actual_length_m = 0.0;  ///< length of the polyline through the actual samples
-  double goal_error_mm = 0.0;    ///< last actual position to the last planned sample
-  size_t samples = 0;            ///< actual samples evaluated
   std::string controller;
   Settings settings;
   uint32_t trajectory_id = 0;
+  /// true: the follower reported FINISHED without a reason and the last actual pose is within
+  /// goal_tolerance_mm of the planned end; false otherwise; none when the follower's status
+  /// is unknown (offline).
   std::optional<bool> finished;
-  std::string reason;
+  std::string reason;  ///< why not finished: the follower's, or kGoalNotReached
   std::string actual_source;
+  double goal_tolerance_mm = 0.0;  ///< EvalSettings::goal_tolerance_m used for 'finished'
+  std::optional<PathMetrics> measured;  ///< of RunData::measured, when it was recorded
 };
+
+/// Report::reason of a run the follower FINISHED without a reason, but away from the goal.
+inline constexpr const char* kGoalNotReached = "goal not reached";
 
 /// The report of 'run'. Throws std::invalid_argument if it has no planned or no actual samples.
 ///
 /// Distances are to the planned polyline (airpath_planning's PolylineDistance), as the seed
-/// measured its runs.
-Report evaluate(const RunData& run);
+/// measured its runs. Time-synchronous figures need finite t_s on both sides: actual samples
+/// without one are left out of them.
+Report evaluate(const RunData& run, const EvalSettings& settings = {});
 
-/// report.json text: pretty-printed (two spaces), keys in the order of Report's fields, doubles
-/// in shortest round-trip form, unknown values as null, settings as an object; ends in '\n'.
+/// The metrics of 'actual' against 'planned' (the part of evaluate() for one path). With
+/// 'times_from_following' the actual t_s count from the first FOLLOWING (tracking t0 = 0),
+/// otherwise tracking starts at the first motion. Throws std::invalid_argument if either is
+/// empty.
+PathMetrics path_metrics(const std::vector<PlannedSample>& planned,
+                         const std::vector<ActualSample>& actual, bool times_from_following);
+
+/// report.json text: pretty-printed (two spaces), the keys of the README's table in its order
+/// (the new ones after the original ones), doubles in shortest round-trip form, unknown values
+/// as null, settings as an object, 'measured' only when there is one; ends in '\n'.
 std::string report_json(const Report& report);
+
+/// The one line the evaluator logs for a run (without the folder): a run that did not finish
+/// starts with "UNFINISHED: " and its reason, completion and goal error.
+std::string report_summary(const Report& report);
 
 /// The planned and actual positions of 'run' (map, m).
 std::vector<Vec2> planned_points(const RunData& run);
@@ -90,11 +147,12 @@ std::vector<Vec2> actual_points(const RunData& run);
 /// The files of a run folder.
 inline constexpr const char* kPlannedCsv = "planned.csv";
 inline constexpr const char* kActualCsv = "actual.csv";
+inline constexpr const char* kMeasuredCsv = "measured.csv";  ///< only with RunData::measured
 inline constexpr const char* kReportJson = "report.json";
 inline constexpr const char* kPlotPng = "plot.png";
 
-/// Writes 'dir'/{planned.csv, actual.csv, report.json, plot.png}, creating 'dir' and its
-/// parents. Throws std::runtime_error naming the path that failed.
+/// Writes 'dir'/{planned.csv, actual.csv, report.json, plot.png} (and measured.csv when the run
+/// has measured samples), creating 'dir' and its parents. Throws std::runtime_error naming the path that failed.
 void write_run_folder(const std::filesystem::path& dir, const RunData& run, const Report& report);
 
 /// The folder of the 'run_number'-th run (1, 2, ...) of a process: with 'record_dir' set, run 1

@@ -41,10 +41,14 @@ struct PlotFrame {
 /// The frame for these points. Throws std::invalid_argument if both are empty.
 PlotFrame plot_frame(std::span<const Vec2> planned_m, std::span<const Vec2> actual_m);
 
+/// The plot's title: controller, trajectory id, RMS, maximum, tracking RMS and duration; a run
+/// that did not finish starts with "UNFINISHED (reason, N % of the path): ".
+std::string plot_title(const Report& report);
+
 /// Writes plot.png of 'run' to 'path': white background, grid, axes in mm with numeric labels,
-/// the planned path in red (4 px) under the actual path in blue (2 px), a legend, and a title
-/// with the controller, trajectory id, RMS and maximum deviation. Throws std::runtime_error
-/// naming 'path' if it cannot be written.
+/// the planned path in red (4 px) under the actual path in blue (2 px), a legend, and the
+/// title of plot_title() (smaller if it would not fit). Throws std::runtime_error naming
+/// 'path' if it cannot be written.
 void write_plot(const std::filesystem::path& path, const RunData& run, const Report& report);
 
 }  // namespace airpath::eval

@@ -52,6 +52,10 @@ class RunRecorder {
   /// A pose of the robot; ignored outside a run, before the run's start or if not finite.
   /// Returns whether it was recorded.
   bool on_pose(int64_t stamp_ns, double x_m, double y_m, double yaw_rad, uint32_t source);
+  /// A pose of the follower's own estimate beside the actual one (RunData::measured), taken
+  /// like on_pose().
+  bool on_measured_pose(int64_t stamp_ns, double x_m, double y_m, double yaw_rad,
+                        uint32_t source);
 
   /// A run is open (following or settling).
   bool recording() const noexcept { return run_.has_value(); }
@@ -67,6 +71,9 @@ class RunRecorder {
   std::optional<RunData> abort(int64_t now_ns, const std::string& reason);
 
  private:
+  bool record(std::vector<ActualSample> RunData::*series, int64_t stamp_ns, double x_m,
+              double y_m, double yaw_rad, uint32_t source);
+
   std::string actual_source_;
   uint32_t latest_trajectory_id_ = 0;
   uint32_t closed_trajectory_id_ = 0;  ///< the last run closed: its FOLLOWING repeats are stale
