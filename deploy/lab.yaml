@@ -4,6 +4,13 @@
 # processes placed there. Edit the values marked EDIT for your lab. Every parameter of every type
 # is listed, with units and defaults, by `airpath components TYPE`.
 #
+# Calibrate first, once per robot and rigid body (src/airpath_calibration/README.md): on the
+# computer with the Kobuki's serial port, with 1 m x 1 m free around the robot,
+#   airpath calibrate deploy/lab.yaml --out robot.yaml
+# measures the dead time, wheel lag, wheel scales and base, gyro scale, the rigid body's offset
+# from base_link and the mocap latency (~1 min), and every run then takes them:
+#   airpath run deploy/lab.yaml --params-file robot.yaml
+#
 #   robot computer:  airpath run deploy/lab.yaml             (starts 'robot')
 #   laptop:          airpath run deploy/lab.yaml --record runs/first   (starts 'laptop', 'mocap')
 #
@@ -41,6 +48,7 @@ processes:
           body_to_base_x_m: 0.0        # EDIT: base_link in the rigid body frame, if the markers'
           body_to_base_y_m: 0.0        #       pivot is not the robot's centre (m, rad)
           body_to_base_yaw_rad: 0.0
+          mocap_latency_s: 0.0         # latency NatNet does not report (airpath calibrate)
       odometry_pose:
         type: airpath_mocap::OdometryPose   # fallback pose while mocap is out
   mocap:

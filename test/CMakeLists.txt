@@ -35,7 +35,7 @@ if(BUILD_TESTING)
   find_package(nlohmann_json REQUIRED)
   find_package(yaml-cpp REQUIRED)
   # Each test drives the installed `airpath` as a user would, on its own DDS domain.
-  foreach(name run_deploy topic_tools sim_pipeline multihost faults secure)
+  foreach(name run_deploy topic_tools sim_pipeline multihost faults secure calibrate)
     add_executable(test_${name} test_${name}.cpp)
     target_link_libraries(test_${name} airpath_cli::airpath_cli GTest::gtest_main)
     target_compile_options(test_${name} PRIVATE -Wall -Wextra -Wpedantic -Werror)
@@ -50,6 +50,7 @@ if(BUILD_TESTING)
   target_link_libraries(test_multihost nlohmann_json::nlohmann_json)
   target_link_libraries(test_faults nlohmann_json::nlohmann_json yaml-cpp)
   target_link_libraries(test_secure nlohmann_json::nlohmann_json)
+  target_link_libraries(test_calibrate nlohmann_json::nlohmann_json)
   target_compile_definitions(test_secure PRIVATE INTRUDER_EXE="$<TARGET_FILE:intruder>"
     AIRPATH_TOOLS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../tools")
   # A secured end-to-end run (~1 min) with intruders, and the bad-input cases.
@@ -59,6 +60,8 @@ if(BUILD_TESTING)
   set_tests_properties(test_faults PROPERTIES LABELS "system;slow;faults" RUN_SERIAL TRUE)
   # The end-to-end runs drive the robot for real time: ~1 min each on this machine.
   set_tests_properties(test_sim_pipeline PROPERTIES LABELS "system;slow" RUN_SERIAL TRUE)
+  # `airpath calibrate` drives its excitation for real time (~1 min), then a run (~25 s).
+  set_tests_properties(test_calibrate PROPERTIES LABELS "system;slow" RUN_SERIAL TRUE)
   # Smoke run of the chain benchmark: it completes and prints its table (timing is not judged).
   add_test(NAME bench_chain_smoke COMMAND bench_chain --seconds 3 --domain 96)
   set_tests_properties(bench_chain_smoke PROPERTIES LABELS bench TIMEOUT 120

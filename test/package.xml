@@ -16,6 +16,7 @@
   <test_depend>airpath_vision</test_depend>
   <test_depend>airpath_control</test_depend>
   <test_depend>airpath_eval</test_depend>
+  <test_depend>airpath_calibration</test_depend>
   <test_depend>nlohmann-json3-dev</test_depend>
   <test_depend>libyaml-cpp-dev</test_depend>
   <test_depend>libgtest-dev</test_depend>

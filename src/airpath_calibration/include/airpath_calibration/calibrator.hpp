@@ -1,0 +1,67 @@
+// Copyright 2026 airpath developers. Apache-2.0.
+#ifndef AIRPATH_CALIBRATION__CALIBRATOR_HPP_
+#define AIRPATH_CALIBRATION__CALIBRATOR_HPP_
+
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "airpath_calibration/calibration_core.hpp"
+#include "airpath_core/component.hpp"
+
+namespace airpath::calibration {
+
+/// Drives the calibration excitation and estimates the robot (see calibration_core.hpp).
+///
+/// Waits up to 'wait_s' for `robot/odometry` (Odometry, sensor) of robot_id and a tracked pose
+/// of rigid_body_id on `mocap/rigid_body` (MocapRigidBody, sensor), then writes the excitation
+/// to `control/cmd_vel` (VelocityCommand, command) at 50 Hz while recording commands, odometry
+/// and the rigid body. Stops the robot (zero command) and the process with exit 1 and one error
+/// line when: nothing arrives in time; odometry or the rigid body is lost for 'stale_s' while
+/// driving; a bumper, cliff or wheel drop fires (`robot/state`, RobotState, state); the wheels
+/// have not turned 1 s after the first motion command; the rigid body leaves the square of side 'room_m' around
+/// its start; or the estimators refuse the recording. On success writes 'result_file' (JSON:
+/// every estimate with its 1 sigma) and calibration.png beside it, then stops the process with
+/// exit 0. `airpath calibrate` runs it with the deploy's robot, mocap and fusion.
+class Calibrator : public core::Component {
+ public:
+  struct Config {
+    uint32_t robot_id = 0;
+    int32_t rigid_body_id = 1;
+    std::string result_file;
+    double room_m = 1.0;
+    double wait_s = 10.0;
+    double stale_s = 0.3;
+    double driver_gyro_scale = 1.0;
+    double fusion_mocap_latency_s = 0.0;
+
+    template <class A>
+    void visit(A& a) {
+      a("robot_id", robot_id, "", "robot id of the commands and odometry");
+      a("rigid_body_id", rigid_body_id, "", "Motive's streaming id of the robot's rigid body");
+      a("result_file", result_file, "", "JSON file of the estimates (calibration.png beside it)");
+      a("room_m", room_m, "m", "side of the free square around the start the robot stays in");
+      a("wait_s", wait_s, "s", "wait this long for odometry and the rigid body before driving");
+      a("stale_s", stale_s, "s", "odometry or rigid body lost this long while driving: stop");
+      a("driver_gyro_scale", driver_gyro_scale, "",
+        "the driver's gyro_scale while recording (the estimate is absolute)");
+      a("fusion_mocap_latency_s", fusion_mocap_latency_s, "s",
+        "pose fusion's mocap_latency_s while recording (the estimate is absolute)");
+    }
+    /// Throws ConfigError naming the first bad parameter.
+    void validate() const;
+  };
+
+  void configure(core::Context& ctx) override;
+  void activate() override;
+  void deactivate() override;
+  void cleanup() override;
+
+ private:
+  struct Impl;
+  std::shared_ptr<Impl> impl_;
+};
+
+}  // namespace airpath::calibration
+
+#endif  // AIRPATH_CALIBRATION__CALIBRATOR_HPP_
