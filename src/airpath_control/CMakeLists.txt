@@ -14,8 +14,8 @@ find_package(CLI11 REQUIRED)
 set(warnings -Wall -Wextra -Wpedantic -Werror)
 
 # The controllers and the follower state machine (no DDS types).
-add_library(airpath_control_core SHARED src/motion_core.cpp src/controller_core.cpp
-  src/follow_core.cpp src/follower_core.cpp)
+add_library(airpath_control_core SHARED src/motion_core.cpp src/latency_core.cpp
+  src/controller_core.cpp src/follow_core.cpp src/follower_core.cpp)
 target_include_directories(airpath_control_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(airpath_control_core PUBLIC airpath_planning::airpath_planning_core
@@ -50,7 +50,8 @@ install(FILES config/airpath_control.param.yaml DESTINATION share/${PROJECT_NAME
 include(CTest)
 if(BUILD_TESTING)
   find_package(GTest REQUIRED)
-  foreach(unit motion_core controller_core follower_core follow closed_loop load_path_follower)
+  foreach(unit motion_core latency_core controller_core follower_core follow closed_loop
+      load_path_follower)
     add_executable(test_${unit} test/test_${unit}.cpp)
     target_link_libraries(test_${unit} airpath_control_sim airpath_control GTest::gtest_main)
     target_compile_options(test_${unit} PRIVATE ${warnings})

@@ -8,6 +8,11 @@ seed_period_s: 1.0            # seed_arc: one arc per period (tau)
 predict: true                 # control from the pose predicted over latency_s + wheel_lag_s
 latency_s: 0.1                # command to wheel dead time: measure it on the robot
 wheel_lag_s: 0.04
+adapt_latency: true           # estimate the dead time online (a real Kobuki: ~0.2 s, yujinrobot/kobuki issue #389) and predict with it
+latency_min_s: 0.02           # bounds of that estimate
+latency_max_s: 0.5
+adapt_window_s: 1.0           # commands replayed against the measured poses per evaluation (every 0.2 s)
+adapt_drift_s: 0.0002         # drift of the dead time allowed per evaluation: faster following, noisier estimate
 pose_timeout_s: 0.2           # no fresher pose: zero command, IDLE
 pose_lost_s: 1.0              # stale this much longer: STOPPED until a new trajectory
 goal_tolerance_m: 0.002
@@ -17,6 +22,7 @@ align_w_max_rad_s: 1.5
 dead_reckoning_max_s: 1.0     # odometry-only poses this long: controlled stop until mocap returns (0: never)
 pose_jump_m: 0.1              # a pose this far from where the commands should have taken the robot: STOPPED (0: off)
 pose_jump_rad: 0.5            # the same for the heading (0: off)
+stall_timeout_s: 5.0          # following without 5 mm of progress this long: STOPPED "stalled: ..." (0: off)
 v_max_m_s: 0.7                # Kobuki limits: ../shared/reference/kobuki.md section 4
 w_max_rad_s: 3.141592653589793
 wheel_max_m_s: 0.7

@@ -20,6 +20,7 @@ namespace {
 using airpath::control::FollowerSettings;
 using airpath::control::Vec2;
 namespace sim = airpath::control::sim;
+namespace kobuki = airpath::kobuki;
 
 struct Figure {
   std::string name;
@@ -98,6 +99,13 @@ int main(int argc, char** argv) {
   app.add_flag("--fusion", fusion,
                "poses through airpath_mocap's PoseFilter with the driver's odometry");
   app.add_option("--v-max", v_max, "trajectory speed limit, m/s")->check(CLI::PositiveNumber);
+  bool fixed_latency = false;
+  app.add_flag("--fixed-latency", fixed_latency,
+               "predict with latency_s as configured, without the online estimate");
+  double robot_latency_s = kobuki::SimKobukiCore::Config{}.latency_s;
+  app.add_option("--robot-latency", robot_latency_s,
+                 "the simulated base's dead time, s (the follower assumes 0.1 s)")
+    ->check(CLI::NonNegativeNumber);
   CLI11_PARSE(app, argc, argv);
   if (quick) {
     seeds = 1;
@@ -114,10 +122,11 @@ int main(int argc, char** argv) {
   if (quick) {
     paths.resize(2);
   }
-  std::printf("Simulated Kobuki: latency 0.1 s, wheel lag 0.04 s, accel +0.5/-0.6 m/s^2, "
+  std::printf("Simulated Kobuki: latency %.3f s, wheel lag 0.04 s, accel +0.5/-0.6 m/s^2, "
               "+3.5/-4.2 rad/s^2; mocap 120 Hz, 0.2 mm noise; trajectory v_max %.2f m/s; "
-              "%d seed(s); poses %s\n", v_max, seeds,
-              fusion ? "through the PoseFilter with odometry" : "straight from mocap");
+              "%d seed(s); poses %s; follower latency_s 0.1 s, %s\n", robot_latency_s, v_max,
+              seeds, fusion ? "through the PoseFilter with odometry" : "straight from mocap",
+              fixed_latency ? "fixed" : "estimated online");
   for (const Figure& fig : paths) {
     const auto traj = sim::make_trajectory(fig.points, limits);
     double kmax = 0.0;
@@ -149,6 +158,7 @@ int main(int argc, char** argv) {
       FollowerSettings fs;
       fs.controller = var.controller;
       fs.predict = var.predict;
+      fs.adapt_latency = !fixed_latency;
       double sum_sq = 0.0, max_mm = 0.0, goal_mm = 0.0, dur = 0.0;
       size_t n = 0;
       for (int seed = 1; seed <= seeds; ++seed) {
@@ -156,6 +166,7 @@ int main(int argc, char** argv) {
         loop.seed = static_cast<uint32_t>(seed);
         loop.robot.seed = static_cast<uint32_t>(seed);
         loop.fusion = fusion;
+        loop.robot.latency_s = robot_latency_s;
         const sim::PathRun run = sim::run_path(fs, loop, traj, 300.0);
         all_finished = all_finished && run.state == airpath::control::FollowerState::kFinished;
         sum_sq += run.deviation.rms_m * run.deviation.rms_m * 1e6 *

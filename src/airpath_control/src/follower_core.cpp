@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <stdexcept>
 #include <utility>
@@ -54,6 +55,18 @@ void FollowerSettings::validate() const {
   non_negative(dead_reckoning_max_s, "dead_reckoning_max_s");
   non_negative(pose_jump_m, "pose_jump_m");
   non_negative(pose_jump_rad, "pose_jump_rad");
+  non_negative(stall_timeout_s, "stall_timeout_s");
+  if (adapt_latency) {
+    adapt.validate();
+    if (actuator.latency_s < adapt.min_latency_s || actuator.latency_s > adapt.max_latency_s) {
+      throw std::invalid_argument(
+        "latency_s must be within [latency_min_s, latency_max_s] with adapt_latency (the "
+        "estimate starts from it)");
+    }
+    if (adapt.max_latency_s + actuator.lag_s > 0.8) {
+      throw std::invalid_argument("latency_max_s + wheel_lag_s must be at most 0.8 s");
+    }
+  }
   limits.validate();
   params.validate();
   follow.validate();
@@ -73,7 +86,14 @@ constexpr double kJumpSlackPerMetre = 0.5;
 FollowerCore::FollowerCore(FollowerSettings settings)
 : settings_((settings.validate(), std::move(settings))),
   limiter_(settings_.limits),
-  predictor_(settings_.actuator, kHistory_s) {}
+  predictor_(settings_.actuator,
+             settings_.adapt_latency
+               ? std::max(kHistory_s, settings_.adapt.history_needed_s(settings_.actuator.lag_s))
+               : kHistory_s) {
+  if (settings_.adapt_latency) {
+    estimator_.emplace(settings_.actuator, settings_.adapt);
+  }
+}
 
 std::string FollowerCore::controller_name() const {
   return settings_.follow_mode ? "follow" : settings_.controller;
@@ -86,6 +106,7 @@ Settings FollowerCore::settings() const {
                {"predict", s.predict ? "true" : "false"},
                {"latency_s", number_text(s.actuator.latency_s)},
                {"wheel_lag_s", number_text(s.actuator.lag_s)},
+               {"adapt_latency", s.adapt_latency ? "true" : "false"},
                {"pose_timeout_s", number_text(s.pose_timeout_s)},
                {"goal_tolerance_m", number_text(s.goal_tolerance_m)},
                {"align_heading_rad", number_text(s.align_heading_rad)},
@@ -113,7 +134,7 @@ void FollowerCore::set_state(FollowerState s, std::string reason) {
 }
 
 void FollowerCore::set_trajectory(std::vector<TrajectorySample> samples,
-                                  uint32_t trajectory_id) {
+                                  uint32_t trajectory_id, std::optional<uint32_t> stroke_id) {
   if (settings_.follow_mode) {
     return;  // follow mode drives after the target only
   }
@@ -125,6 +146,11 @@ void FollowerCore::set_trajectory(std::vector<TrajectorySample> samples,
   ref_.emplace(std::move(ref));
   controller_ = std::move(controller);
   trajectory_id_ = trajectory_id;
+  stroke_id_ = stroke_id;
+  braking_ = false;
+  stall_s_ = 0.0;
+  stall_progress_m_ = 0.0;
+  stall_at_m_ = 0.0;
   started_ = false;
   aligning_ = false;
   stopping_ = false;
@@ -178,11 +204,34 @@ void FollowerCore::on_pose(const Pose2& pose, int64_t stamp_ns, bool dead_reckon
   }
   pose_ = pose;
   pose_ns_ = stamp_ns;
+  if (estimator_ && !dead_reckoned) {
+    estimator_->add_pose(pose, stamp_ns);
+  }
   if (!dead_reckoned) {
     dead_reckoning_since_ns_ = -1;
   } else if (dead_reckoning_since_ns_ < 0) {
     dead_reckoning_since_ns_ = stamp_ns;
   }
+}
+
+void FollowerCore::on_gesture(uint32_t stroke_id) {
+  if (settings_.follow_mode || last_gesture_ == stroke_id) {
+    return;
+  }
+  last_gesture_ = stroke_id;
+  if (!ref_ || stroke_id_ == stroke_id) {
+    return;  // nothing driven, or the stroke this trajectory was planned from
+  }
+  if (state_ != FollowerState::kFollowing && state_ != FollowerState::kIdle) {
+    return;  // FINISHED or STOPPED: at rest already
+  }
+  // The old path is obsolete: brake within the limits (tick()) and wait for the new one.
+  ref_.reset();
+  controller_.reset();
+  stroke_id_.reset();
+  braking_ = true;
+  stopping_ = false;
+  set_state(FollowerState::kIdle, "new gesture");
 }
 
 void FollowerCore::on_target(Vec2 position, int64_t stamp_ns) {
@@ -212,6 +261,7 @@ void FollowerCore::stop(const std::string& reason) {
 
 Twist FollowerCore::zero(int64_t now_ns) {
   limiter_.reset();
+  braking_ = false;
   predictor_.record(now_ns, {});
   return {};
 }
@@ -222,11 +272,21 @@ Twist FollowerCore::tick(int64_t now_ns) {
     ? period_s
     : std::clamp(static_cast<double>(now_ns - last_tick_ns_) * 1e-9, 0.0, 5.0 * period_s);
   last_tick_ns_ = now_ns;
+  if (estimator_ && estimator_->update(predictor_)) {
+    predictor_.set_model(estimator_->model());
+  }
   const bool has_work = settings_.follow_mode ? target_.newest_ns().has_value() : ref_.has_value();
   if (settings_.follow_mode && state_ == FollowerState::kStopped && !safety_) {
     // Follow mode has no next trajectory to restart it: it goes on once the bumper, cliff and
     // wheel-drop inputs are clear (the person walked on) and pose and target are fresh again.
     set_state(FollowerState::kIdle, "resuming");
+  }
+  if (braking_ && state_ != FollowerState::kStopped) {
+    // A new gesture: to rest within the braking limits, open loop (no trajectory to follow).
+    const Twist cmd = limiter_.step({}, dt_s);
+    predictor_.record(now_ns, cmd);
+    braking_ = !(cmd == Twist{});
+    return cmd;
   }
   if (state_ == FollowerState::kStopped || state_ == FollowerState::kFinished || !has_work) {
     return zero(now_ns);
@@ -260,7 +320,8 @@ Twist FollowerCore::tick(int64_t now_ns) {
 int64_t FollowerCore::horizon_ns() const {
   // A first-order lag delays a ramp by its time constant: the command sent now shows in the
   // motion about latency + lag later.
-  return static_cast<int64_t>((settings_.actuator.latency_s + settings_.actuator.lag_s) * 1e9);
+  const ActuatorModel& m = predictor_.model();  // the online estimate with adapt_latency
+  return static_cast<int64_t>((m.latency_s + m.lag_s) * 1e9);
 }
 
 bool FollowerCore::goal_reached(int64_t now_ns) const {
@@ -339,6 +400,28 @@ Twist FollowerCore::path_tick(int64_t now_ns, double dt_s) {
     in.at_rest = predictor_.at_rest(now_ns);
     const ControlOutput out = controller_->update(in);
     progress_m_ = out.progress_m;
+    if (settings_.stall_timeout_s > 0.0 && !out.at_end) {
+      // The time spent without progress, counted only while following (a stale pose or a
+      // controlled stop pauses it); at the end the goal timeout decides instead.
+      // The measured pose's place on the path: a law's own progress may run on the
+      // prediction, which moves with the commands even when the wheels are held.
+      const double s_m = ref_->project({pose_->x_m, pose_->y_m}, stall_at_m_, 0.05, 0.3);
+      stall_at_m_ = std::max(stall_at_m_, s_m);
+      if (stall_at_m_ > stall_progress_m_ + kStallProgressM) {
+        stall_progress_m_ = stall_at_m_;
+        stall_s_ = 0.0;
+      } else {
+        stall_s_ += dt_s;
+      }
+      if (stall_s_ > settings_.stall_timeout_s) {
+        char text[120];
+        std::snprintf(text, sizeof text, "stalled: no progress for %g s at %.3f of %.3f m",
+                      settings_.stall_timeout_s, stall_at_m_, ref_->length_m());
+        stop(text);
+        predictor_.record(now_ns, {});
+        return {};
+      }
+    }
     if (out.at_end) {
       at_end_s_ += dt_s;
       if (goal_reached(now_ns)) {

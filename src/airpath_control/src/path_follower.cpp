@@ -43,6 +43,11 @@ FollowerSettings PathFollower::Config::settings() const {
   s.predict = predict;
   s.actuator.latency_s = latency_s;
   s.actuator.lag_s = wheel_lag_s;
+  s.adapt_latency = adapt_latency;
+  s.adapt.min_latency_s = latency_min_s;
+  s.adapt.max_latency_s = latency_max_s;
+  s.adapt.window_s = adapt_window_s;
+  s.adapt.drift_s = adapt_drift_s;
   s.pose_timeout_s = pose_timeout_s;
   s.pose_lost_s = pose_lost_s;
   s.goal_tolerance_m = goal_tolerance_m;
@@ -52,6 +57,7 @@ FollowerSettings PathFollower::Config::settings() const {
   s.dead_reckoning_max_s = dead_reckoning_max_s;
   s.pose_jump_m = pose_jump_m;
   s.pose_jump_rad = pose_jump_rad;
+  s.stall_timeout_s = stall_timeout_s;
   s.limits.v_max_m_s = v_max_m_s;
   s.limits.w_max_rad_s = w_max_rad_s;
   s.limits.wheel_max_m_s = wheel_max_m_s;
@@ -114,6 +120,10 @@ void PathFollower::configure(core::Context& ctx) {
     trajectory_reader_ = ctx.create_reader<msg::Trajectory>(
       "plan/trajectory", "latched",
       [this](const msg::Trajectory& t, const dds_sample_info_t&) { on_trajectory(t); });
+    // A new stroke while driving: brake to rest, so the planner anchors it at a still robot.
+    gesture_reader_ = ctx.create_reader<msg::Gesture>(
+      "gesture/stroke", "latched",
+      [this](const msg::Gesture& g, const dds_sample_info_t&) { on_gesture(g); });
   } else if (config_.follow_source == "mocap") {
     leader_reader_ = ctx.create_reader<msg::MocapRigidBody>(
       "mocap/rigid_body", "sensor", [this](const msg::MocapRigidBody& m, const dds_sample_info_t&) {
@@ -135,10 +145,12 @@ void PathFollower::configure(core::Context& ctx) {
 
 void PathFollower::activate() {
   reported_changes_ = core_->changes();
+  logged_latency_s_ = core_->latency_estimate_s();
   publish_status();
-  ctx_->log().info("{} controller, {} Hz, latency prediction {} ({} s); robot {}",
+  ctx_->log().info("{} controller, {} Hz, latency prediction {} ({} s{}); robot {}",
                    core_->controller_name(), config_.rate_hz, config_.predict ? "on" : "off",
-                   config_.latency_s, config_.robot_id);
+                   config_.latency_s, config_.adapt_latency ? ", estimated online" : "",
+                   config_.robot_id);
 }
 
 void PathFollower::deactivate() {
@@ -152,6 +164,7 @@ void PathFollower::cleanup() {
   tick_timer_.reset();
   status_timer_.reset();
   trajectory_reader_.reset();
+  gesture_reader_.reset();
   pose_reader_.reset();
   state_reader_.reset();
   leader_reader_.reset();
@@ -178,6 +191,12 @@ void PathFollower::on_tick() {
     }
   });
   write_command(core_->tick(now_ns), now_ns);
+  // Log the dead-time estimate when it has moved by 10 ms since the last line.
+  if (std::abs(core_->latency_estimate_s() - logged_latency_s_) >= 0.01) {
+    logged_latency_s_ = core_->latency_estimate_s();
+    ctx_->log().info("dead time estimated at {:.3f} s (configured {} s)", logged_latency_s_,
+                     config_.latency_s);
+  }
   report_change();
 }
 
@@ -188,7 +207,7 @@ void PathFollower::on_trajectory(const msg::Trajectory& t) {
     samples[i] = {q.s_m, q.t_s, q.x_m, q.y_m, q.yaw_rad, q.kappa_1_m, q.v_m_s, q.a_m_s2};
   }
   try {
-    core_->set_trajectory(std::move(samples), t.trajectory_id);
+    core_->set_trajectory(std::move(samples), t.trajectory_id, t.stroke_id);
   } catch (const std::invalid_argument& e) {
     ctx_->log().error("trajectory {} ignored: {}", t.trajectory_id, e.what());
     return;
@@ -205,6 +224,16 @@ void PathFollower::on_state(const msg::RobotState& s) {
   core_->on_safety(s.bumper != 0, s.cliff != 0, s.wheel_drop != 0);
   if (core_->changes() != reported_changes_ && core_->state() == FollowerState::kStopped) {
     write_command({});  // at once, not at the next tick
+  }
+  report_change();
+}
+
+void PathFollower::on_gesture(const msg::Gesture& g) {
+  const uint32_t before = core_->trajectory_id();
+  const uint64_t changes = core_->changes();
+  core_->on_gesture(g.stroke_id);
+  if (core_->changes() != changes) {
+    ctx_->log().info("stroke {}: braking to rest, trajectory {} dropped", g.stroke_id, before);
   }
   report_change();
 }
@@ -253,6 +282,8 @@ void PathFollower::publish_status() {
   m.reason = const_cast<char*>(core_->reason().c_str());
   m.progress_m = core_->progress_m();
   m.goal_distance_m = core_->goal_distance_m();
+  m.latency_estimate_s = core_->latency_estimate_s();
+  m.wheel_lag_estimate_s = core_->wheel_lag_estimate_s();
   m.settings._buffer = values.data();
   m.settings._length = m.settings._maximum = static_cast<uint32_t>(values.size());
   m.settings._release = false;

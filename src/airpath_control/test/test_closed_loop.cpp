@@ -192,3 +192,77 @@ TEST(ClosedLoopStart, a_robot_pointing_away_from_the_path_turns_first_and_stays_
                 controller, 1e3 * aligned.deviation.max_m, 1e3 * cut.deviation.max_m);
   }
 }
+
+TEST(ClosedLoopAdapt, an_uncalibrated_robot_is_learnt_within_10_s_and_followed_closer) {
+  // The base's dead time is 0.2 s (a real Kobuki, yujinrobot/kobuki issue #389), the follower
+  // is told 0.1 s.
+  sim::LoopSettings loop;
+  loop.robot.latency_s = 0.2;
+  const auto traj = path("s");
+  for (const char* controller : {"pure_pursuit", "tracking"}) {
+    FollowerSettings fs;
+    fs.controller = controller;
+    fs.adapt_latency = false;
+    const sim::PathRun fixed = sim::run_path(fs, loop, traj, 120.0);
+    fs.adapt_latency = true;
+    const sim::PathRun adapted = sim::run_path(fs, loop, traj, 120.0);
+    EXPECT_EQ(adapted.state, FollowerState::kFinished) << controller << ": " << adapted.reason;
+    EXPECT_LE(adapted.goal_error_m, 0.005) << controller;
+    EXPECT_LT(adapted.deviation.rms_m, 0.5 * fixed.deviation.rms_m) << controller;
+    expect_within_limits(adapted.ticks);
+    std::printf("%s, dead time 0.2 s told 0.1 s: RMS %.3f / max %.3f mm adapted, %.3f / %.3f mm "
+                "fixed\n", controller, 1e3 * adapted.deviation.rms_m,
+                1e3 * adapted.deviation.max_m, 1e3 * fixed.deviation.rms_m,
+                1e3 * fixed.deviation.max_m);
+  }
+  // The estimate during 12 s of driving round the circle.
+  FollowerSettings fs;
+  sim::ClosedLoop cl(fs, [&] {
+    sim::LoopSettings l = loop;
+    l.robot.x_m = 0.0;
+    l.robot.y_m = 0.0;
+    return l;
+  }());
+  cl.run_until(0.2);
+  cl.follower().set_trajectory(path("circle"), 1);
+  double moving_since = -1.0;
+  double within_since = -1.0;
+  while (cl.now_s() < 14.0 && cl.follower().state() == FollowerState::kFollowing) {
+    cl.run_until(cl.now_s() + 0.1);
+    if (moving_since < 0.0 && cl.truth().v_m_s + std::abs(cl.truth().w_rad_s) > 0.01) {
+      moving_since = cl.now_s();
+    }
+    const double error = std::abs(cl.follower().latency_estimate_s() - 0.2);
+    if (error > 0.010) {
+      within_since = -1.0;
+    } else if (within_since < 0.0) {
+      within_since = cl.now_s();
+    }
+  }
+  ASSERT_GE(moving_since, 0.0);
+  ASSERT_GE(within_since, 0.0) << "estimate " << cl.follower().latency_estimate_s();
+  EXPECT_LE(within_since - moving_since, 10.0);
+  EXPECT_NEAR(cl.follower().latency_estimate_s(), 0.2, 0.010);
+  std::printf("circle: within 10 ms of 0.2 s from %.1f s after the first motion on, %.4f s at "
+              "%.1f s\n", within_since - moving_since, cl.follower().latency_estimate_s(),
+              cl.now_s());
+}
+
+TEST(ClosedLoopStall, a_robot_that_makes_no_progress_stops_instead_of_spinning_on) {
+  // The wheels turn but the ground does not move (pushed against an obstacle, lifted):
+  // commands keep coming, the measured pose stays where it was.
+  sim::LoopSettings loop;
+  loop.robot.slip_fraction = 1.0;
+  for (const char* controller : {"pure_pursuit", "tracking"}) {
+    FollowerSettings fs;
+    fs.controller = controller;
+    const sim::PathRun run = sim::run_path(fs, loop, path("s"), 120.0);
+    EXPECT_EQ(run.state, FollowerState::kStopped) << run.reason;
+    // Where it stalled: the start, within the mocap noise.
+    EXPECT_EQ(run.reason.rfind("stalled: no progress for 5 s at 0.00", 0), 0u) << run.reason;
+    EXPECT_NE(run.reason.find(" of 2.185 m"), std::string::npos) << run.reason;
+    EXPECT_GT(run.duration_s, 5.0) << controller;
+    EXPECT_LT(run.duration_s, 5.5) << controller;
+    EXPECT_EQ(run.ticks.back().command, Twist{}) << controller;
+  }
+}

@@ -329,3 +329,77 @@ TEST(FollowerCore, a_heading_that_flips_stops_the_trajectory_and_zero_turns_it_o
                                              : FollowerState::kFollowing) << margin_rad;
   }
 }
+
+TEST(FollowerCore, no_progress_for_the_stall_timeout_stops_with_where_it_stalled) {
+  // Wheels held: the robot never moves, whatever is commanded.
+  for (const double timeout_s : {5.0, 0.0}) {
+    FollowerSettings s;
+    s.controller = "tracking";
+    s.pose_jump_m = 0.0;
+    s.stall_timeout_s = timeout_s;
+    Rig rig(s);
+    rig.core.set_trajectory(straight(), 1);
+    for (int i = 0; i < 245; ++i) {  // 4.9 s
+      rig.tick();
+    }
+    ASSERT_EQ(rig.core.state(), FollowerState::kFollowing) << timeout_s;
+    for (int i = 0; i < 50; ++i) {  // 1 s more
+      rig.tick();
+    }
+    if (timeout_s == 0.0) {
+      EXPECT_EQ(rig.core.state(), FollowerState::kFollowing);  // off
+      continue;
+    }
+    EXPECT_EQ(rig.core.state(), FollowerState::kStopped);
+    EXPECT_EQ(rig.core.reason(), "stalled: no progress for 5 s at 0.000 of 1.000 m");
+    EXPECT_EQ(rig.tick(), Twist{});
+  }
+}
+
+TEST(FollowerCore, a_new_gesture_brakes_to_rest_within_the_limits_and_drops_the_path) {
+  FollowerSettings s;
+  s.controller = "tracking";  // drives off at once, whatever the pose
+  s.pose_jump_m = 0.0;
+  Rig rig(s);
+  rig.core.set_trajectory(straight(), 4, 11u);
+  for (int i = 0; i < 50; ++i) {
+    rig.tick();
+  }
+  const double cruising = rig.tick().v_m_s;
+  ASSERT_GT(cruising, 0.2);
+  // The stroke this trajectory was planned from, delivered late: nothing changes.
+  const uint64_t changes = rig.core.changes();
+  rig.core.on_gesture(11);
+  EXPECT_EQ(rig.core.changes(), changes);
+  EXPECT_GT(rig.tick().v_m_s, 0.2);
+  rig.core.on_gesture(12);
+  EXPECT_EQ(rig.core.state(), FollowerState::kIdle);
+  EXPECT_EQ(rig.core.reason(), "new gesture");
+  std::vector<double> v{cruising};
+  for (int i = 0; i < 60; ++i) {
+    const Twist t = rig.tick();
+    EXPECT_EQ(t.w_rad_s, 0.0);
+    v.push_back(t.v_m_s);
+  }
+  for (size_t i = 1; i < v.size(); ++i) {
+    EXPECT_LE(v[i - 1] - v[i], 0.6 * 0.02 + 1e-9) << i;  // a_decel 0.6 m/s^2
+    EXPECT_LE(v[i], v[i - 1]) << i;
+  }
+  EXPECT_GT(v[5], 0.0);  // a ramp, not a step to zero
+  EXPECT_EQ(v.back(), 0.0);
+  EXPECT_EQ(rig.core.state(), FollowerState::kIdle);
+  EXPECT_EQ(rig.core.reason(), "new gesture");
+  // The same stroke again (a latched sample delivered twice) and at rest: nothing changes.
+  rig.core.on_gesture(12);
+  EXPECT_EQ(rig.tick(), Twist{});
+  // The trajectory planned from the new stroke at the rest pose starts the robot again.
+  rig.core.set_trajectory(straight(), 5, 12u);
+  rig.tick();
+  EXPECT_EQ(rig.core.state(), FollowerState::kFollowing);
+  EXPECT_EQ(rig.core.trajectory_id(), 5u);
+  // A finished robot is at rest already: a new stroke leaves FINISHED as it is.
+  FollowerCore done{FollowerSettings{}};
+  done.on_gesture(3);
+  EXPECT_EQ(done.state(), FollowerState::kIdle);
+  EXPECT_EQ(done.changes(), 0u);
+}

@@ -40,7 +40,7 @@ TEST(LoadPathFollower, index_loads_the_type_and_describes_its_parameters) {
   EXPECT_EQ(f.type, kType);
   EXPECT_NO_THROW(f.validate(YAML::Node()));
   const auto params = f.describe();
-  ASSERT_EQ(params.size(), 44u);
+  ASSERT_EQ(params.size(), 50u);
   EXPECT_EQ(params[0].name, "mode");
   EXPECT_EQ(params[0].default_value, "path");
   const auto c = std::find_if(params.begin(), params.end(),
@@ -80,6 +80,16 @@ TEST(LoadPathFollower, configuration_errors_name_the_parameter) {
             std::string::npos);
   EXPECT_NE(validate_error("{pose_timeout_s: 0}").find("pose_timeout_s"), std::string::npos);
   EXPECT_NE(validate_error("{v_max_m_s: -1}").find("v_max_m_s"), std::string::npos);
+}
+
+TEST(LoadPathFollower, adaptation_and_stall_errors_name_the_parameter) {
+  EXPECT_NE(validate_error("{latency_max_s: 0.01}").find("latency_max_s"), std::string::npos);
+  EXPECT_NE(validate_error("{latency_s: 0.6}").find("latency_s must be within"),
+            std::string::npos);
+  EXPECT_EQ(validate_error("{latency_s: 0.6, adapt_latency: false}"), "(no error)");
+  EXPECT_NE(validate_error("{adapt_window_s: 5}").find("adapt_window_s"), std::string::npos);
+  EXPECT_NE(validate_error("{adapt_drift_s: -1}").find("adapt_drift_s"), std::string::npos);
+  EXPECT_NE(validate_error("{stall_timeout_s: -1}").find("stall_timeout_s"), std::string::npos);
 }
 
 // Pose and trajectory in: the follower reports FOLLOWING and drives; a bumper stops it with
@@ -228,4 +238,102 @@ TEST(LoadPathFollower, follow_mode_drives_after_a_target_point) {
   EXPECT_TRUE(following);
   EXPECT_EQ(controller, "follow");
   EXPECT_GT(max_v, 0.05);
+}
+
+// A new gesture while following: the follower brakes to rest and idles ("new gesture"); the
+// status carries the dead-time estimate it predicts with.
+TEST(LoadPathFollower, a_new_gesture_brakes_the_robot_and_the_status_carries_the_estimate) {
+  FollowerHost host("{controller: tracking, pose_jump_m: 0}");
+  const Participant participant(test_domain());
+  const airpath::core::Clock clock;
+  Executor exec(participant, clock, 1);
+  auto& strand = exec.create_strand("test");
+  Writer<airpath::msg::Pose2D> pose_writer(participant, "robot/pose",
+                                           airpath::core::qos_profile("pose"), &clock);
+  Writer<airpath::msg::Trajectory> traj_writer(participant, "plan/trajectory",
+                                               airpath::core::qos_profile("latched"), &clock);
+  Writer<airpath::msg::Gesture> stroke_writer(participant, "gesture/stroke",
+                                              airpath::core::qos_profile("latched"), &clock);
+  std::vector<airpath::control::Vec2> pts;
+  for (int i = 0; i <= 10; ++i) {
+    pts.push_back({0.1 * i, 0.0});
+  }
+  const auto samples = airpath::control::sim::make_trajectory(pts, {});
+  std::vector<airpath::msg::TrajectoryPoint> points;
+  for (const auto& q : samples) {
+    points.push_back({q.s_m, q.t_s, q.x_m, q.y_m, q.yaw_rad, q.kappa_1_m, q.v_m_s, q.a_m_s2});
+  }
+  airpath::msg::Trajectory traj{};
+  traj.header.frame_id = const_cast<char*>("map");
+  traj.trajectory_id = 6;
+  traj.stroke_id = 3;
+  traj.length_m = samples.back().s_m;
+  traj.duration_s = samples.back().t_s;
+  traj.points._buffer = points.data();
+  traj.points._length = traj.points._maximum = static_cast<uint32_t>(points.size());
+  traj.points._release = false;
+  traj_writer.write(traj);
+  airpath::msg::Gesture stroke{};
+  stroke.header.frame_id = const_cast<char*>("camera");
+  stroke.stroke_id = 4;
+
+  struct Seen {
+    bool following = false;
+    double latency_s = -1.0;
+    double lag_s = -1.0;
+    bool new_gesture = false;
+    double v_at_gesture = 0.0;
+    std::vector<double> v_after;
+  } seen;
+  Reader<airpath::msg::FollowerStatus> status(
+    participant, "control/status", airpath::core::qos_profile("state"), exec, strand,
+    [&](const airpath::msg::FollowerStatus& s, const dds_sample_info_t&) {
+      if (s.state == airpath_msg_FOLLOWER_FOLLOWING && s.trajectory_id == 6) {
+        seen.following = true;
+        seen.latency_s = s.latency_estimate_s;
+        seen.lag_s = s.wheel_lag_estimate_s;
+      }
+      if (s.state == airpath_msg_FOLLOWER_IDLE && std::string(s.reason) == "new gesture") {
+        seen.new_gesture = true;
+      }
+    });
+  double last_v = 0.0;
+  bool sent = false;
+  Reader<airpath::msg::VelocityCommand> cmd(
+    participant, "control/cmd_vel", airpath::core::qos_profile("command"), exec, strand,
+    [&](const airpath::msg::VelocityCommand& c, const dds_sample_info_t&) {
+      if (!sent && seen.following && c.v_m_s > 0.1) {
+        seen.v_at_gesture = c.v_m_s;
+        stroke_writer.write(stroke);
+        sent = true;
+      } else if (seen.new_gesture) {
+        seen.v_after.push_back(c.v_m_s);
+        if (c.v_m_s == 0.0 && last_v == 0.0 && seen.v_after.size() > 2) {
+          exec.stop();
+        }
+      }
+      last_v = c.v_m_s;
+    });
+  auto pose_timer = exec.add_timer(strand, 10'000'000, [&] {
+    airpath::msg::Pose2D p{};
+    p.header.stamp_ns = clock.now_ns();
+    p.header.frame_id = const_cast<char*>("map");
+    p.source = airpath_msg_POSE_SOURCE_MOCAP;
+    pose_writer.write(p);
+  });
+  auto limit = exec.add_timer(strand, 30'000'000'000, [&] { exec.stop(); });
+  exec.set_active(strand, true);
+  exec.spin();
+  EXPECT_TRUE(seen.following);
+  EXPECT_DOUBLE_EQ(seen.latency_s, 0.1);  // latency_s, where the estimate starts
+  EXPECT_DOUBLE_EQ(seen.lag_s, 0.04);
+  ASSERT_TRUE(seen.new_gesture);
+  ASSERT_FALSE(seen.v_after.empty());
+  EXPECT_EQ(seen.v_after.back(), 0.0);
+  // Braked within a_decel 0.6 m/s^2 at 50 Hz (a command or two may be lost in between).
+  double prev = seen.v_at_gesture;
+  for (const double v : seen.v_after) {
+    EXPECT_LE(prev - v, 3 * 0.6 * 0.02 + 1e-9);
+    prev = v;
+  }
 }

@@ -11,6 +11,9 @@ fixed_x_m: 0.0
 fixed_y_m: 0.0
 fixed_yaw_rad: 0.0
 pose_max_age_s: 0.5
+rest_v_m_s: 0.005             # anchor robot: a pose faster than this moves (the follower brakes for a new gesture): hold the stroke
+rest_w_rad_s: 0.02            # ... or turning faster than this (odometry's gyro noise: 0.05 deg/s)
+rest_timeout_s: 3.0           # plan a held stroke anyway after this long (0: never hold); braking from 0.7 m/s takes 1.2 s
 robot_id: -1                  # -1: the newest pose of any robot
 spacing_m: 0.005              # arc-length step of the trajectory
 arc_length_subdivisions: 16

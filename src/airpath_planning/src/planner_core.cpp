@@ -69,4 +69,49 @@ Plan PlannerCore::plan(std::span<const Vec2> image_px, const std::optional<Pose2
   return plan;
 }
 
+void RestGateSettings::validate() const {
+  if (!(std::isfinite(rest_v_m_s) && rest_v_m_s >= 0.0)) {
+    throw std::invalid_argument("rest_v_m_s must be a number >= 0");
+  }
+  if (!(std::isfinite(rest_w_rad_s) && rest_w_rad_s >= 0.0)) {
+    throw std::invalid_argument("rest_w_rad_s must be a number >= 0");
+  }
+  if (!(std::isfinite(rest_timeout_s) && rest_timeout_s >= 0.0 && rest_timeout_s <= 60.0)) {
+    throw std::invalid_argument("rest_timeout_s must be a number of seconds in [0, 60]");
+  }
+}
+
+bool RestGateSettings::at_rest(double v_m_s, double w_rad_s) const noexcept {
+  return std::abs(v_m_s) <= rest_v_m_s && std::abs(w_rad_s) <= rest_w_rad_s;
+}
+
+RestGate::RestGate(const RestGateSettings& settings) : settings_(settings) {
+  settings_.validate();
+}
+
+std::optional<HeldStroke> RestGate::hold(HeldStroke stroke) {
+  std::optional<HeldStroke> replaced = std::move(held_);
+  held_ = std::move(stroke);
+  return replaced;
+}
+
+std::optional<HeldStroke> RestGate::release(int64_t now_ns, double v_m_s, double w_rad_s,
+                                            bool* timed_out) {
+  if (!held_) {
+    return std::nullopt;
+  }
+  const bool rest = settings_.at_rest(v_m_s, w_rad_s);
+  const bool waited = static_cast<double>(now_ns - held_->since_ns) * 1e-9 >=
+                      settings_.rest_timeout_s;
+  if (!rest && !waited) {
+    return std::nullopt;
+  }
+  if (timed_out != nullptr) {
+    *timed_out = !rest;
+  }
+  std::optional<HeldStroke> out = std::move(held_);
+  held_.reset();
+  return out;
+}
+
 }  // namespace airpath::planning

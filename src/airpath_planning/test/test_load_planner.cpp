@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <cmath>
 #include <numbers>
 #include <string>
@@ -79,7 +80,7 @@ TEST(LoadPlanner, index_loads_the_type_and_describes_its_parameters) {
   EXPECT_EQ(f.type, kType);
   EXPECT_NO_THROW(f.validate(YAML::Node()));
   const auto params = f.describe();
-  ASSERT_EQ(params.size(), 20u);
+  ASSERT_EQ(params.size(), 23u);
   EXPECT_EQ(params[0].name, "parametrisation");
   EXPECT_EQ(params[0].default_value, "chord");
   const auto v = std::find_if(params.begin(), params.end(),
@@ -99,6 +100,7 @@ TEST(LoadPlanner, configuration_errors_name_the_parameter) {
   EXPECT_NE(validate_error("{anchor: table}").find("expected robot or fixed"), std::string::npos);
   EXPECT_NE(validate_error("{robot_id: -2}").find("robot_id"), std::string::npos);
   EXPECT_NE(validate_error("{pose_max_age_s: 0}").find("pose_max_age_s"), std::string::npos);
+  EXPECT_NE(validate_error("{rest_timeout_s: -1}").find("rest_timeout_s"), std::string::npos);
 }
 
 // Gesture and robot pose in, Trajectory out: the path starts at the robot, runs along its
@@ -250,4 +252,112 @@ TEST(LoadPlanner, plans_at_the_fixed_placement_without_any_pose) {
   EXPECT_NEAR(got[0].first.y_m, 0.5, 1e-9);
   EXPECT_NEAR(got[0].last.x_m, -0.5, 1e-6);  // 0.5 m along fixed_yaw_rad = 0
   EXPECT_NEAR(got[0].last.y_m, 0.5, 1e-6);
+}
+
+// The follower brakes for a new gesture: a stroke that arrives while the robot still moves is
+// held and anchored at the pose where the robot has come to rest, not where it was.
+TEST(LoadPlanner, holds_a_stroke_while_the_robot_moves_and_anchors_it_at_the_rest_pose) {
+  PlannerHost host("{}");
+  const Participant participant(test_domain());
+  const airpath::core::Clock clock;
+  Executor exec(participant, clock, 1);
+  auto& strand = exec.create_strand("test");
+  Writer<airpath::msg::Pose2D> pose_writer(participant, "robot/pose",
+                                           airpath::core::qos_profile("pose"), &clock);
+  Writer<airpath::msg::Gesture> stroke_writer(participant, "gesture/stroke",
+                                              airpath::core::qos_profile("latched"), &clock);
+  std::vector<Received> got;
+  int64_t got_ns = 0;
+  int64_t rest_ns = 0;
+  Reader<airpath::msg::Trajectory> reader(
+    participant, "plan/trajectory", airpath::core::qos_profile("latched"), exec, strand,
+    [&](const airpath::msg::Trajectory& t, const dds_sample_info_t&) {
+      got.push_back(copy_of(t));
+      got_ns = clock.now_ns();
+      exec.stop();
+    });
+  const Stroke stroke(9);
+  int ticks = 0;
+  double x = 0.0;
+  // Braking along +x from 0.3 m/s at 0.6 m/s^2 (pose_fusion at 50 Hz): at rest after 0.5 s.
+  double v = 0.3;
+  auto pose_timer = exec.add_timer(strand, 20'000'000, [&] {
+    if (pose_writer.matched_readers() == 0) {
+      return;
+    }
+    ++ticks;
+    if (ticks > 10) {
+      x += v * 0.02;
+      v = std::max(0.0, v - 0.6 * 0.02);
+      if (v == 0.0 && rest_ns == 0) {
+        rest_ns = clock.now_ns();
+      }
+    }
+    airpath::msg::Pose2D p{};
+    p.header.stamp_ns = clock.now_ns();
+    p.header.frame_id = const_cast<char*>("map");
+    p.x_m = x;
+    p.v_m_s = v;
+    p.source = airpath_msg_POSE_SOURCE_FUSED;
+    pose_writer.write(p);
+    if (ticks == 12) {
+      stroke_writer.write(stroke.msg);  // while the robot moves at about 0.29 m/s
+    }
+  });
+  auto limit = exec.add_timer(strand, 30'000'000'000, [&] { exec.stop(); });
+  exec.set_active(strand, true);
+  exec.spin();
+  ASSERT_EQ(got.size(), 1u) << "no trajectory within 30 s";
+  EXPECT_EQ(got[0].stroke_id, 9u);
+  ASSERT_GT(rest_ns, 0);
+  EXPECT_GE(got_ns, rest_ns);  // planned only once a pose showed rest
+  EXPECT_NEAR(got[0].first.x_m, x, 1e-9);  // at the rest pose
+  EXPECT_GT(got[0].first.x_m, 0.05);       // not where the stroke arrived (x ~ 0.01 m)
+}
+
+// A robot that never comes to rest: the held stroke is planned anyway after rest_timeout_s.
+TEST(LoadPlanner, plans_a_held_stroke_anyway_after_the_rest_timeout) {
+  PlannerHost host("{rest_timeout_s: 0.5}");
+  const Participant participant(test_domain());
+  const airpath::core::Clock clock;
+  Executor exec(participant, clock, 1);
+  auto& strand = exec.create_strand("test");
+  Writer<airpath::msg::Pose2D> pose_writer(participant, "robot/pose",
+                                           airpath::core::qos_profile("pose"), &clock);
+  Writer<airpath::msg::Gesture> stroke_writer(participant, "gesture/stroke",
+                                              airpath::core::qos_profile("latched"), &clock);
+  std::vector<Received> got;
+  int64_t sent_ns = 0;
+  int64_t got_ns = 0;
+  Reader<airpath::msg::Trajectory> reader(
+    participant, "plan/trajectory", airpath::core::qos_profile("latched"), exec, strand,
+    [&](const airpath::msg::Trajectory& t, const dds_sample_info_t&) {
+      got.push_back(copy_of(t));
+      got_ns = clock.now_ns();
+      exec.stop();
+    });
+  const Stroke stroke(10);
+  int ticks = 0;
+  auto pose_timer = exec.add_timer(strand, 20'000'000, [&] {
+    if (pose_writer.matched_readers() == 0) {
+      return;
+    }
+    airpath::msg::Pose2D p{};
+    p.header.stamp_ns = clock.now_ns();
+    p.header.frame_id = const_cast<char*>("map");
+    p.w_rad_s = 0.5;  // turning on the spot, for ever
+    p.source = airpath_msg_POSE_SOURCE_FUSED;
+    pose_writer.write(p);
+    if (++ticks == 10) {
+      stroke_writer.write(stroke.msg);
+      sent_ns = clock.now_ns();
+    }
+  });
+  auto limit = exec.add_timer(strand, 30'000'000'000, [&] { exec.stop(); });
+  exec.set_active(strand, true);
+  exec.spin();
+  ASSERT_EQ(got.size(), 1u) << "no trajectory within 30 s";
+  EXPECT_EQ(got[0].stroke_id, 10u);
+  EXPECT_GE(got_ns - sent_ns, 500'000'000);  // not before the timeout
+  EXPECT_LT(got_ns - sent_ns, 5'000'000'000);
 }

@@ -127,3 +127,41 @@ TEST(PlannerCore, rejects_bad_settings) {
   s.arc_length_subdivisions = 0;
   EXPECT_THROW(PlannerCore{s}, std::invalid_argument);
 }
+
+TEST(RestGate, holds_a_stroke_while_the_robot_moves_and_releases_it_at_rest_or_after_the_timeout) {
+  using airpath::planning::HeldStroke;
+  using airpath::planning::RestGate;
+  using airpath::planning::RestGateSettings;
+  const RestGateSettings defaults;
+  EXPECT_TRUE(defaults.at_rest(0.0, 0.0));
+  EXPECT_TRUE(defaults.at_rest(-0.005, 0.02));
+  EXPECT_FALSE(defaults.at_rest(0.006, 0.0));
+  EXPECT_FALSE(defaults.at_rest(0.0, -0.021));
+  RestGate gate(defaults);
+  bool timed_out = true;
+  EXPECT_FALSE(gate.release(0, 0.0, 0.0, &timed_out));  // nothing held
+  EXPECT_FALSE(gate.hold(HeldStroke{4, upward_stroke(), 1'000'000'000}));
+  EXPECT_TRUE(gate.holding());
+  EXPECT_FALSE(gate.release(1'500'000'000, 0.2, 0.0, &timed_out));  // still braking
+  // A newer stroke replaces the held one (returned, to be logged as dropped).
+  const auto replaced = gate.hold(HeldStroke{5, upward_stroke(), 1'600'000'000});
+  ASSERT_TRUE(replaced);
+  EXPECT_EQ(replaced->stroke_id, 4u);
+  const auto at_rest = gate.release(2'000'000'000, 0.001, 0.003, &timed_out);
+  ASSERT_TRUE(at_rest);
+  EXPECT_EQ(at_rest->stroke_id, 5u);
+  EXPECT_EQ(at_rest->points_px.size(), 101u);
+  EXPECT_FALSE(timed_out);
+  EXPECT_FALSE(gate.holding());
+  // Still moving after rest_timeout_s (3 s): released anyway, timed out.
+  (void)gate.hold(HeldStroke{6, upward_stroke(), 10'000'000'000});
+  EXPECT_FALSE(gate.release(12'999'000'000, 0.3, 1.0, &timed_out));
+  const auto late = gate.release(13'000'000'000, 0.3, 1.0, &timed_out);
+  ASSERT_TRUE(late);
+  EXPECT_EQ(late->stroke_id, 6u);
+  EXPECT_TRUE(timed_out);
+  EXPECT_FALSE(gate.drop());
+  RestGateSettings bad;
+  bad.rest_timeout_s = -1.0;
+  EXPECT_THROW(RestGate{bad}, std::invalid_argument);
+}

@@ -10,6 +10,7 @@
 
 #include "airpath_control/controller_core.hpp"
 #include "airpath_control/follow_core.hpp"
+#include "airpath_control/latency_core.hpp"
 #include "airpath_control/motion_core.hpp"
 
 namespace airpath::control {
@@ -31,6 +32,10 @@ struct FollowerSettings {
   double rate_hz = 50.0;                ///< tick rate (the component's timer)
   bool predict = true;                  ///< control from the pose predicted over the latency
   ActuatorModel actuator;               ///< latency, wheel lag and firmware limits to predict
+  /// Estimate the dead time online from the commands and the measured poses (LatencyEstimator)
+  /// and predict with the estimate, starting from actuator.latency_s, within adapt's bounds.
+  bool adapt_latency = true;
+  LatencyEstimatorSettings adapt;
   double pose_timeout_s = 0.2;          ///< no pose newer than this: zero command (IDLE)
   /// Stale for this much longer than pose_timeout_s: STOPPED ("pose lost"); a new trajectory
   /// starts again.
@@ -57,6 +62,10 @@ struct FollowerSettings {
   /// driving on from either would be driving blind (0: off).
   double pose_jump_m = 0.1;
   double pose_jump_rad = 0.5;  ///< the same for the heading, rad (0: off)
+  /// Path mode: FOLLOWING (and not yet at the path's end) without progress of the measured
+  /// pose along the path of more than kStallProgressM for this long: STOPPED ("stalled: no
+  /// progress for N s at M of L m"), so that no run ends in a spin (0: off).
+  double stall_timeout_s = 5.0;
   MotionLimits limits;
   ControllerParams params;
   FollowParams follow;
@@ -80,15 +89,29 @@ struct FollowerSettings {
 /// the inputs are clear. A 50 Hz law first turns in place (on the predicted heading) when the
 /// robot points more than align_heading_rad away from the path. At the end of the path the
 /// command ramps down within the deceleration limits once the predicted resting point is
-/// within goal_tolerance_m of the goal or past it, then FINISHED.
+/// within goal_tolerance_m of the goal or past it, then FINISHED. With adapt_latency the
+/// dead time predicted over is estimated online (LatencyEstimator). No progress of the measured
+/// pose along the path for stall_timeout_s: STOPPED ("stalled: ..."). A new gesture while
+/// driving: the trajectory is dropped and the robot brakes to rest, IDLE ("new gesture").
 class FollowerCore {
  public:
   /// Throws std::invalid_argument if 'settings' do not validate.
   explicit FollowerCore(FollowerSettings settings);
 
+  /// Progress along the path that counts as progress for stall_timeout_s, m.
+  static constexpr double kStallProgressM = 0.005;
+
   /// Starts following 'samples' (`map`) at once; throws std::invalid_argument for a trajectory
-  /// that cannot be followed (the follower is left as it was).
-  void set_trajectory(std::vector<TrajectorySample> samples, uint32_t trajectory_id);
+  /// that cannot be followed (the follower is left as it was). 'stroke_id': the gesture it was
+  /// planned from, if known (on_gesture() of that stroke then leaves it alone).
+  void set_trajectory(std::vector<TrajectorySample> samples, uint32_t trajectory_id,
+                      std::optional<uint32_t> stroke_id = std::nullopt);
+  /// A finished gesture 'stroke_id' (path mode): a new stroke while a trajectory is being
+  /// driven (FOLLOWING, or IDLE waiting for poses) drops that trajectory and brakes to rest
+  /// within the limits, IDLE ("new gesture"); the planner anchors the new path at the rest
+  /// pose. The stroke the current trajectory came from, and a repeat of the last stroke (a
+  /// latched sample delivered again), change nothing.
+  void on_gesture(uint32_t stroke_id);
   /// A pose of the robot at 'stamp_ns'; 'dead_reckoned' when it comes from odometry alone.
   void on_pose(const Pose2& pose, int64_t stamp_ns, bool dead_reckoned = false);
   /// A position of the target (follow mode) at 'stamp_ns'.
@@ -116,6 +139,11 @@ class FollowerCore {
   const FollowerSettings& config() const noexcept { return settings_; }
   /// The pose the last tick controlled from (predicted or measured).
   const Pose2& control_pose() const noexcept { return control_pose_; }
+  /// The dead time and wheel lag the prediction uses (the online estimate with adapt_latency).
+  double latency_estimate_s() const noexcept { return predictor_.model().latency_s; }
+  double wheel_lag_estimate_s() const noexcept { return predictor_.model().lag_s; }
+  /// The estimator (nullopt without adapt_latency).
+  const std::optional<LatencyEstimator>& latency_estimator() const noexcept { return estimator_; }
 
  private:
   void set_state(FollowerState s, std::string reason);
@@ -133,12 +161,16 @@ class FollowerCore {
   std::optional<TrajectoryRef> ref_;
   CommandLimiter limiter_;
   MotionPredictor predictor_;
+  std::optional<LatencyEstimator> estimator_;
   TargetEstimator target_;
 
   FollowerState state_ = FollowerState::kIdle;
   std::string reason_;
   uint64_t changes_ = 0;
   uint32_t trajectory_id_ = 0;
+  std::optional<uint32_t> stroke_id_;        ///< the gesture of the current trajectory
+  std::optional<uint32_t> last_gesture_;     ///< the newest stroke_id seen
+  bool braking_ = false;       ///< braking to rest after a new gesture (no trajectory)
   bool started_ = false;       ///< the controller has started on the current trajectory
   bool aligning_ = false;      ///< turning in place to the path's first heading
   bool stopping_ = false;      ///< ramping down at the goal
@@ -150,6 +182,9 @@ class FollowerCore {
   int64_t stale_since_ns_ = -1;
   int64_t dead_reckoning_since_ns_ = -1;  ///< stamp of the first pose of odometry alone
   double at_end_s_ = 0.0;
+  double stall_s_ = 0.0;           ///< following without progress for this long
+  double stall_progress_m_ = 0.0;  ///< progress when the stall clock last restarted
+  double stall_at_m_ = 0.0;        ///< the measured pose's furthest place on the path
   double progress_m_ = 0.0;
   double goal_distance_m_ = 0.0;
   Pose2 control_pose_;

@@ -4,6 +4,8 @@
 
 #include <cstdint>
 #include <deque>
+#include <optional>
+#include <span>
 
 #include "airpath_kobuki/driver_core.hpp"
 #include "airpath_kobuki/protocol_core.hpp"
@@ -94,8 +96,21 @@ class MotionPredictor {
   bool at_rest(int64_t t_ns) const;
   /// The modelled ground velocity at 't_ns' (for tests and logs).
   Twist velocity_at(int64_t t_ns) const;
+  /// Replays the history through 'model' instead of model(): where the robot seen at 'pose' at
+  /// 'from_ns' is at each of 'times_ns' (ascending, after 'from_ns'), into 'out' (same size;
+  /// headings not wrapped, so that increments stay continuous). Each command takes effect
+  /// exactly model.latency_s after it was sent (predict() switches at its 2 ms steps, on
+  /// average a millisecond later). LatencyEstimator scores candidate dead times with it.
+  void replay(const ActuatorModel& model, const Pose2& pose, int64_t from_ns,
+              std::span<const int64_t> times_ns, std::span<Pose2> out) const;
+  /// How much the commands in force during [from_ns, to_ns] vary: max - min of v and of w.
+  Twist command_spread(int64_t from_ns, int64_t to_ns) const;
+  /// Time of the oldest command kept (nullopt: none).
+  std::optional<int64_t> oldest_ns() const;
 
   const ActuatorModel& model() const noexcept { return model_; }
+  /// Predicts with 'model' from now on (an online estimate of the dead time); the history stays.
+  void set_model(const ActuatorModel& model) noexcept { model_ = model; }
 
  private:
   struct Entry {
@@ -104,10 +119,12 @@ class MotionPredictor {
   };
   /// The command the wheels get at 't_ns' (sent before t - latency), zero before the history,
   /// or zero from 'zero_from_ns' on.
-  Twist effective(int64_t t_ns, int64_t zero_from_ns) const;
-  /// Integrates from 'from_ns' to 'to_ns' (or to rest when 'to_rest'); returns the pose.
-  Pose2 run(const Pose2& pose, int64_t from_ns, int64_t to_ns, int64_t zero_from_ns,
-            bool to_rest, Twist* velocity) const;
+  Twist effective(const ActuatorModel& model, int64_t t_ns, int64_t zero_from_ns) const;
+  /// Integrates 'model' from 'from_ns' to 'to_ns' (or to rest when 'to_rest'); returns the
+  /// pose, and the poses at 'sample_ns' (ascending, within (from_ns, to_ns]) in 'samples'.
+  Pose2 run(const ActuatorModel& model, const Pose2& pose, int64_t from_ns, int64_t to_ns,
+            int64_t zero_from_ns, bool to_rest, Twist* velocity,
+            std::span<const int64_t> sample_ns = {}, Pose2* samples = nullptr) const;
 
   ActuatorModel model_;
   int64_t history_ns_;

@@ -14,13 +14,15 @@ namespace airpath::control {
 
 /// Drives the robot along the latest planned trajectory, or after a moving target.
 ///
-/// Reads `plan/trajectory` (Trajectory, latched; path mode), `robot/pose` (Pose2D, pose
+/// Reads `plan/trajectory` (Trajectory, latched; path mode), `gesture/stroke` (Gesture,
+/// latched; path mode: a new stroke while driving brakes to rest), `robot/pose` (Pose2D, pose
 /// profile, keep-last 1 read on the control tick, never queued; this robot_id), `robot/state`
 /// (RobotState, state: bumper, cliff or wheel drop stop the follower), and in follow mode the
 /// leader: `mocap/rigid_body` (MocapRigidBody, sensor, id leader_rigid_body_id) or
 /// `target/point` (TargetPoint, sensor). Writes `control/cmd_vel` (VelocityCommand, command)
 /// on every tick, zero unless following, and `control/status` (FollowerStatus, state) on every
-/// change and every status_period_s. All positions are in `map`.
+/// change and every status_period_s, with the dead time and wheel lag it predicts with. All
+/// positions are in `map`.
 /// States: configured = endpoints and timers exist; active = the tick runs; deactivate()
 /// commands zero once more.
 class PathFollower : public core::Component {
@@ -34,6 +36,11 @@ class PathFollower : public core::Component {
     bool predict = true;
     double latency_s = ActuatorModel{}.latency_s;
     double wheel_lag_s = ActuatorModel{}.lag_s;
+    bool adapt_latency = FollowerSettings{}.adapt_latency;
+    double latency_min_s = LatencyEstimatorSettings{}.min_latency_s;
+    double latency_max_s = LatencyEstimatorSettings{}.max_latency_s;
+    double adapt_window_s = LatencyEstimatorSettings{}.window_s;
+    double adapt_drift_s = LatencyEstimatorSettings{}.drift_s;
     double pose_timeout_s = 0.2;
     double pose_lost_s = 1.0;
     double goal_tolerance_m = 0.002;
@@ -43,6 +50,7 @@ class PathFollower : public core::Component {
     double dead_reckoning_max_s = FollowerSettings{}.dead_reckoning_max_s;
     double pose_jump_m = FollowerSettings{}.pose_jump_m;
     double pose_jump_rad = FollowerSettings{}.pose_jump_rad;
+    double stall_timeout_s = FollowerSettings{}.stall_timeout_s;
     double v_max_m_s = MotionLimits{}.v_max_m_s;
     double w_max_rad_s = MotionLimits{}.w_max_rad_s;
     double wheel_max_m_s = MotionLimits{}.wheel_max_m_s;
@@ -81,6 +89,14 @@ class PathFollower : public core::Component {
       a("predict", predict, "", "control from the pose predicted over latency_s (50 Hz laws)");
       a("latency_s", latency_s, "s", "command to wheel dead time to predict over");
       a("wheel_lag_s", wheel_lag_s, "s", "wheel time constant in the prediction");
+      a("adapt_latency", adapt_latency, "",
+        "estimate the dead time online from commands and poses, predict with the estimate");
+      a("latency_min_s", latency_min_s, "s", "adapt_latency: lower bound of the estimate");
+      a("latency_max_s", latency_max_s, "s", "adapt_latency: upper bound of the estimate");
+      a("adapt_window_s", adapt_window_s, "s",
+        "adapt_latency: poses replayed per evaluation (one every 0.2 s)");
+      a("adapt_drift_s", adapt_drift_s, "s",
+        "adapt_latency: dead-time drift allowed per evaluation (faster following, more noise)");
       a("pose_timeout_s", pose_timeout_s, "s", "no pose newer than this: command zero (IDLE)");
       a("pose_lost_s", pose_lost_s, "s", "stale this much longer: STOPPED until a new trajectory");
       a("goal_tolerance_m", goal_tolerance_m, "m", "stop when the resting point is this close");
@@ -94,6 +110,8 @@ class PathFollower : public core::Component {
         "a pose this far from where the commands should have taken the robot: STOPPED (0: off)");
       a("pose_jump_rad", pose_jump_rad, "rad",
         "the same for the heading: STOPPED (0: off)");
+      a("stall_timeout_s", stall_timeout_s, "s",
+        "following without 5 mm of progress along the path this long: STOPPED (0: off)");
       a("v_max_m_s", v_max_m_s, "m/s", "speed limit (v and w scaled together)");
       a("w_max_rad_s", w_max_rad_s, "rad/s", "yaw rate limit (v and w scaled together)");
       a("wheel_max_m_s", wheel_max_m_s, "m/s", "wheel speed limit |v| + |w| 0.115 m");
@@ -140,6 +158,7 @@ class PathFollower : public core::Component {
   void on_tick();
   void on_trajectory(const msg::Trajectory& t);
   void on_state(const msg::RobotState& s);
+  void on_gesture(const msg::Gesture& g);
   /// Writes 'cmd' stamped with 'tick_ns', the start of the tick that computed it (< 0: now).
   void write_command(const Twist& cmd, int64_t tick_ns = -1);
   void publish_status();
@@ -151,7 +170,9 @@ class PathFollower : public core::Component {
   uint64_t reported_changes_ = 0;
   uint64_t deadline_misses_ = 0;
   int64_t last_pose_stamp_ns_ = 0;  ///< newest robot/pose stamp seen (0: none yet)
+  double logged_latency_s_ = 0.0;  ///< the estimate last logged
   std::unique_ptr<core::Reader<msg::Trajectory>> trajectory_reader_;
+  std::unique_ptr<core::Reader<msg::Gesture>> gesture_reader_;
   std::unique_ptr<core::Reader<msg::Pose2D>> pose_reader_;
   std::unique_ptr<core::Reader<msg::RobotState>> state_reader_;
   std::unique_ptr<core::Reader<msg::MocapRigidBody>> leader_reader_;

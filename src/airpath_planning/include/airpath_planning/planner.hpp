@@ -14,12 +14,15 @@ namespace airpath::planning {
 
 /// Plans a floor trajectory for every finished stroke.
 ///
-/// Reads `gesture/stroke` (Gesture, latched) and, when anchoring to the robot, the newest
-/// `robot/pose` (Pose2D, pose profile, read at the stroke's arrival, never queued); writes
+/// Reads `gesture/stroke` (Gesture, latched) and, when anchoring to the robot, `robot/pose`
+/// (Pose2D, pose profile: the newest is kept, never queued); writes
 /// `plan/trajectory` (Trajectory, latched: a follower that starts later still receives it) and
 /// `plan/path` (Path, latched: the same samples without timing, for plots). A stroke that cannot
 /// be planned (too few points, no fresh pose) is logged as one error and publishes nothing, so
-/// the follower keeps what it had (at rest, once it finished it).
+/// the follower keeps what it had (at rest, once it finished it). Anchored at the robot, a
+/// stroke that arrives while the newest pose shows motion (|v_m_s| > rest_v_m_s or |w_rad_s| >
+/// rest_w_rad_s: the follower is braking for the new gesture) is held and planned at the first
+/// pose at rest, or after rest_timeout_s anyway (with a warning); a newer stroke replaces it.
 /// States: configured = readers and writers exist; active = strokes are planned.
 class Planner : public core::Component {
  public:
@@ -35,6 +38,9 @@ class Planner : public core::Component {
     double fixed_y_m = 0.0;
     double fixed_yaw_rad = 0.0;
     double pose_max_age_s = 0.5;
+    double rest_v_m_s = RestGateSettings{}.rest_v_m_s;
+    double rest_w_rad_s = RestGateSettings{}.rest_w_rad_s;
+    double rest_timeout_s = RestGateSettings{}.rest_timeout_s;
     int64_t robot_id = -1;
     double spacing_m = PlannerSettings{}.spacing_m;
     uint32_t arc_length_subdivisions =
@@ -61,6 +67,11 @@ class Planner : public core::Component {
       a("fixed_yaw_rad", fixed_yaw_rad, "rad",
         "with anchor fixed: map heading of the drawing's up");
       a("pose_max_age_s", pose_max_age_s, "s", "with anchor robot: refuse older robot poses");
+      a("rest_v_m_s", rest_v_m_s, "m/s",
+        "with anchor robot: a pose faster than this is moving: hold the stroke until rest");
+      a("rest_w_rad_s", rest_w_rad_s, "rad/s", "with anchor robot: the same for the yaw rate");
+      a("rest_timeout_s", rest_timeout_s, "s",
+        "with anchor robot: plan a held stroke anyway after this long (0: never hold)");
       a("robot_id", robot_id, "", "robot_id of robot/pose to anchor to (-1: any, newest)");
       a("spacing_m", spacing_m, "m", "arc-length step of the trajectory samples");
       a("arc_length_subdivisions", arc_length_subdivisions, "",
@@ -76,6 +87,8 @@ class Planner : public core::Component {
     void validate() const;
     /// The core's settings; throws ConfigError like validate().
     PlannerSettings settings() const;
+    /// When a stroke may be planned; throws ConfigError like validate().
+    RestGateSettings rest_gate() const;
   };
 
   void configure(core::Context& ctx) override;
@@ -85,16 +98,29 @@ class Planner : public core::Component {
   struct AnchorPose {
     Pose2 pose;
     std::string frame_id;
+    int64_t stamp_ns = 0;
+    double v_m_s = 0.0;
+    double w_rad_s = 0.0;
   };
   void on_stroke(const msg::Gesture& stroke);
+  void on_pose(const msg::Pose2D& p);
+  // A held stroke waited rest_timeout_s: plan it anyway.
+  void on_rest_timeout();
+  // Plans a stroke the gate released, saying why.
+  void plan_released(const HeldStroke& stroke, bool timed_out);
   // The newest usable robot pose, or nullopt after logging why there is none.
   std::optional<AnchorPose> robot_pose(uint32_t stroke_id);
-  void publish(const msg::Gesture& stroke, const Plan& plan, const std::string& frame_id);
+  // Plans 'stroke' (anchored at 'anchor' with anchor robot) and publishes it.
+  void plan(const HeldStroke& stroke, const std::optional<AnchorPose>& anchor);
+  void publish(uint32_t stroke_id, const Plan& plan, const std::string& frame_id);
 
   core::Context* ctx_ = nullptr;
   Config config_;
   std::optional<PlannerCore> core_;
   uint32_t trajectory_id_ = 0;
+  std::optional<AnchorPose> newest_pose_;  ///< of robot_id (any: the newest of all)
+  std::optional<RestGate> gate_;
+  std::unique_ptr<core::Timer> rest_timer_;  ///< while a stroke is held: its rest_timeout_s
   std::unique_ptr<core::Reader<msg::Pose2D>> pose_reader_;
   std::unique_ptr<core::Reader<msg::Gesture>> stroke_reader_;
   std::unique_ptr<core::Writer<msg::Trajectory>> trajectory_writer_;

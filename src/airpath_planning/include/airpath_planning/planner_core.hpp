@@ -2,8 +2,10 @@
 #ifndef AIRPATH_PLANNING__PLANNER_CORE_HPP_
 #define AIRPATH_PLANNING__PLANNER_CORE_HPP_
 
+#include <cstdint>
 #include <optional>
 #include <span>
+#include <utility>
 #include <vector>
 
 #include "airpath_planning/arc_length_core.hpp"
@@ -54,6 +56,54 @@ class PlannerCore {
 
  private:
   PlannerSettings settings_;
+};
+
+/// When a stroke anchored at the robot may be planned: the follower brakes to rest for a new
+/// gesture, and a path anchored at a robot still moving starts where the robot no longer is
+/// (13-17 mm measured in deploy/sim.yaml).
+struct RestGateSettings {
+  /// The newest robot/pose shows rest when |v_m_s| and |w_rad_s| are at most these (odometry's
+  /// speeds: zero at rest but for the gyro's noise, 0.05 deg/s in SimKobukiCore).
+  double rest_v_m_s = 0.005;
+  double rest_w_rad_s = 0.02;
+  /// The longest wait for rest; then the stroke is planned anyway (0: never wait). Braking
+  /// from the Kobuki's 0.7 m/s at 0.6 m/s^2 takes 1.2 s, plus the dead time.
+  double rest_timeout_s = 3.0;
+
+  /// Throws std::invalid_argument naming the first bad setting.
+  void validate() const;
+  bool at_rest(double v_m_s, double w_rad_s) const noexcept;
+};
+
+/// A stroke waiting for the robot to come to rest.
+struct HeldStroke {
+  uint32_t stroke_id = 0;
+  std::vector<Vec2> points_px;
+  int64_t since_ns = 0;  ///< when it was held
+};
+
+/// Holds the newest stroke while the robot moves and releases it once a pose shows rest, or
+/// once it has waited rest_timeout_s. No clock of its own: the times come from the caller.
+class RestGate {
+ public:
+  /// Throws std::invalid_argument if 'settings' do not validate.
+  explicit RestGate(const RestGateSettings& settings);
+
+  /// Holds 'stroke' (its since_ns set by the caller); returns the stroke it replaces, if one
+  /// was held (a newer gesture makes it obsolete).
+  std::optional<HeldStroke> hold(HeldStroke stroke);
+  /// The held stroke, to be planned now, if the robot is at rest ('v_m_s', 'w_rad_s' of the
+  /// newest pose) or it has waited rest_timeout_s by 'now_ns' ('*timed_out' tells which).
+  std::optional<HeldStroke> release(int64_t now_ns, double v_m_s, double w_rad_s,
+                                    bool* timed_out);
+  /// Drops the held stroke (returned, if there was one).
+  std::optional<HeldStroke> drop() noexcept { return std::exchange(held_, std::nullopt); }
+  bool holding() const noexcept { return held_.has_value(); }
+  const RestGateSettings& settings() const noexcept { return settings_; }
+
+ private:
+  RestGateSettings settings_;
+  std::optional<HeldStroke> held_;
 };
 
 /// Drops points closer than 'min_spacing' to the previously kept one (the first is kept);
