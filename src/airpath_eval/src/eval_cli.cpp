@@ -2,12 +2,10 @@
 // `airpath eval`: the evaluator's report of a planned and an actual path from CSV files.
 #include <CLI/CLI.hpp>
 
-#include <array>
 #include <fstream>
 #include <iostream>
 #include <stdexcept>
 #include <string>
-#include <string_view>
 
 #include "airpath_eval/evaluator_core.hpp"
 #include "airpath_eval/plot_core.hpp"
@@ -49,15 +47,9 @@ auto read_file(const std::string& path, Read read) {
 
 int run(const Options& o) {
   RunData data;
-  // The time-synchronous figures need the times on both sides and the actual headings.
-  static constexpr std::array<std::string_view, 1> kPlannedNeeds{"t_s"};
-  static constexpr std::array<std::string_view, 2> kActualNeeds{"t_s", "yaw_rad"};
-  data.planned = read_file(o.planned, [](std::istream& in, const std::string& source) {
-    return read_planned_csv(in, source, kPlannedNeeds);
-  });
-  data.actual = read_file(o.actual, [](std::istream& in, const std::string& source) {
-    return read_actual_csv(in, source, kActualNeeds);
-  });
+  // t_s and yaw_rad are optional: without them the figures that need them are null.
+  data.planned = read_file(o.planned, read_planned_csv);
+  data.actual = read_file(o.actual, read_actual_csv);
   data.controller = o.controller;
   const Report report = evaluate(data);
   const std::string json = report_json(report);
@@ -83,13 +75,13 @@ int main(int argc, char** argv) {
   CLI::App app{"Compares an actual path with the planned one as the evaluator does: RMS, maximum "
                "and mean shortest distance to the planned curve, lengths, goal error, tracking "
                "error in time (from the first motion), heading error, completion and time "
-               "ratio. Prints report.json to stdout.",
+               "ratio (null without t_s or yaw_rad). Prints report.json to stdout.",
                "airpath eval"};
   Options o;
   app.add_option("--planned", o.planned,
-                 "planned.csv (header naming x_m,y_m,t_s; s_m,yaw_rad,kappa_1_m,v_m_s optional)")
+                 "planned.csv (header naming x_m,y_m; s_m,t_s,yaw_rad,kappa_1_m,v_m_s optional)")
     ->required();
-  app.add_option("--actual", o.actual, "actual.csv (header naming t_s,x_m,y_m,yaw_rad)")
+  app.add_option("--actual", o.actual, "actual.csv (header naming x_m,y_m; t_s,yaw_rad optional)")
     ->required();
   app.add_option("--plot", o.plot, "also write the plot (PNG) here");
   app.add_option("--report", o.report, "also write the report (JSON) here");

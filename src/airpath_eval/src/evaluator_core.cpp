@@ -60,7 +60,7 @@ class PlannedCurve {
 
   /// Nearest point to 'p' on the segments that overlap the arc lengths ['lo_m', 'hi_m'] (the
   /// first sample of a single-sample plan).
-  Projection nearest(Vec2 p, double lo_m = -kInf, double hi_m = kInf) const {
+  Projection nearest(Vec2 p, double lo_m, double hi_m) const {
     if (s_.size() == 1) {
       return {0.0, norm(p - point(0)), 0, 0.0};
     }
@@ -234,24 +234,25 @@ PathMetrics path_metrics(const std::vector<PlannedSample>& planned_samples,
       tracking_sq += e.x * e.x + e.y * e.y;
       ++tracked;
     }
+    if (moving[i] && std::isfinite(a.t_s)) {
+      moving_points.push_back(actual[i]);
+    }
+    // The sample's place on the plan: the projection may only move along the plan by about
+    // the distance driven (kProgressWindowM), so it never jumps to a part of the curve passing
+    // close by (a loop's end, the other branch where a path crosses itself).
+    const double step_m = i == 0 ? 0.0 : norm(actual[i] - actual[i - 1]);
+    const double window_m = kProgressWindowM + last_distance_m;
+    const PlannedCurve::Projection q =
+      curve.nearest(actual[i], progress_m - window_m, progress_m + 2.0 * step_m + window_m);
+    progress_m = std::max(progress_m, q.s_m);
+    last_distance_m = q.distance_m;
     if (std::isfinite(a.yaw_rad)) {
-      if (const std::optional<double> tangent = curve.tangent_rad(curve.nearest(actual[i]))) {
+      if (const std::optional<double> tangent = curve.tangent_rad(q)) {
         const double e = wrap_rad(a.yaw_rad - *tangent);
         heading_sq += e * e;
         ++headed;
       }
     }
-    if (moving[i] && std::isfinite(a.t_s)) {
-      moving_points.push_back(actual[i]);
-    }
-    // Monotone progress: the projection may only move along the plan by about the distance
-    // driven (kProgressWindowM), so it never jumps to a part of the curve passing close by.
-    const double step_m = i == 0 ? 0.0 : norm(actual[i] - actual[i - 1]);
-    const double window_m = kProgressWindowM + last_distance_m;
-    const auto q =
-      curve.nearest(actual[i], progress_m - window_m, progress_m + 2.0 * step_m + window_m);
-    progress_m = std::max(progress_m, q.s_m);
-    last_distance_m = q.distance_m;
   }
   if (tracked > 0) {
     m.tracking_rms_mm = *rms(tracking_sq, tracked) * kMmPerM;
@@ -348,12 +349,15 @@ std::string report_json(const Report& r) {
 }
 
 std::string report_summary(const Report& r) {
-  const std::string tracking =
-    r.tracking_rms_mm ? fixed(*r.tracking_rms_mm, 3) + " mm" : std::string("n/a");
-  const std::string rest = "rms " + fixed(r.rms_mm, 3) + " mm, max " + fixed(r.max_mm, 3) +
-                           " mm, tracking " + tracking + ", " +
-                           fixed(r.duration_s.value_or(0.0), 2) + " s, " +
-                           std::to_string(r.samples) + " samples";
+  // Figures that need the samples' times are left out without them (offline CSVs).
+  std::string rest = "rms " + fixed(r.rms_mm, 3) + " mm, max " + fixed(r.max_mm, 3) + " mm";
+  if (r.tracking_rms_mm) {
+    rest += ", tracking " + fixed(*r.tracking_rms_mm, 3) + " mm";
+  }
+  if (r.duration_s) {
+    rest += ", " + fixed(*r.duration_s, 2) + " s";
+  }
+  rest += ", " + std::to_string(r.samples) + " samples";
   const std::string run = "trajectory " + std::to_string(r.trajectory_id) + " (" + r.controller +
                           ")";
   if (r.finished.value_or(true)) {

@@ -17,16 +17,14 @@ using planning::CsvError;
 using planning::format_double;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr const char* kNeededFor = "tracking_rms_mm, heading_rms_deg, moving_rms_mm, time_ratio";
 
 /// Rows of a CSV file with a header, as doubles in the order of 'columns'. The first
 /// 'required' columns must be present and finite; the others may be absent or empty (NaN).
 class NamedTable {
  public:
   NamedTable(std::istream& in, std::string source, std::vector<std::string_view> columns,
-             size_t required, std::span<const std::string_view> needed)
-  : in_(in), source_(std::move(source)), columns_(std::move(columns)), required_(required),
-    needed_(needed) {}
+             size_t required)
+  : in_(in), source_(std::move(source)), columns_(std::move(columns)), required_(required) {}
 
   /// Calls row(values) for each data row; throws CsvError.
   template <class F>
@@ -43,7 +41,6 @@ class NamedTable {
       }
       const std::vector<std::string_view> fields = planning::split_csv_line(text);
       if (header) {
-        header_line_ = line_no_;
         read_header(fields, text);
         header = false;
         continue;
@@ -64,15 +61,6 @@ class NamedTable {
     }
     if (rows == 0) {
       throw fail("no samples after the header");
-    }
-    // After the rows, so that an empty file says so first.
-    for (const std::string_view name : needed_) {
-      const auto c = std::find(columns_.begin(), columns_.end(), name);
-      if (c == columns_.end() || !index_[static_cast<size_t>(c - columns_.begin())]) {
-        line_no_ = header_line_;
-        throw fail("the header has no column '" + std::string(name) + "' (needed for " +
-                   std::string(kNeededFor) + ")");
-      }
     }
   }
 
@@ -132,9 +120,7 @@ class NamedTable {
   std::string source_;
   std::vector<std::string_view> columns_;
   size_t required_;
-  std::span<const std::string_view> needed_;
   int line_no_ = 0;
-  int header_line_ = 0;
   size_t field_count_ = 0;
   std::vector<std::optional<size_t>> index_;
 };
@@ -158,11 +144,10 @@ void write_actual_csv(std::ostream& out, const std::vector<ActualSample>& sample
   }
 }
 
-std::vector<PlannedSample> read_planned_csv(std::istream& in, const std::string& source,
-                                            std::span<const std::string_view> needed) {
+std::vector<PlannedSample> read_planned_csv(std::istream& in, const std::string& source) {
   std::vector<PlannedSample> out;
   bool chord_s = false;
-  NamedTable(in, source, {"x_m", "y_m", "s_m", "t_s", "yaw_rad", "kappa_1_m", "v_m_s"}, 2, needed)
+  NamedTable(in, source, {"x_m", "y_m", "s_m", "t_s", "yaw_rad", "kappa_1_m", "v_m_s"}, 2)
     .read([&](const std::vector<double>& v) {
       PlannedSample p{v[2], v[3], v[0], v[1], v[4], v[5], v[6]};
       if (out.empty()) {
@@ -179,10 +164,9 @@ std::vector<PlannedSample> read_planned_csv(std::istream& in, const std::string&
   return out;
 }
 
-std::vector<ActualSample> read_actual_csv(std::istream& in, const std::string& source,
-                                          std::span<const std::string_view> needed) {
+std::vector<ActualSample> read_actual_csv(std::istream& in, const std::string& source) {
   std::vector<ActualSample> out;
-  NamedTable(in, source, {"x_m", "y_m", "t_s", "yaw_rad"}, 2, needed)
+  NamedTable(in, source, {"x_m", "y_m", "t_s", "yaw_rad"}, 2)
     .read([&](const std::vector<double>& v) { out.push_back({v[2], v[0], v[1], v[3], 0}); });
   return out;
 }

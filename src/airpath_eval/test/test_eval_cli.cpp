@@ -86,23 +86,48 @@ TEST_F(EvalCli, reports_a_known_offset_as_json) {
   EXPECT_FALSE(j.contains("measured"));
 }
 
-// The time-synchronous figures need t_s on both sides and the actual heading: a file without
-// such a column is one line naming it and the header's line, exit code 2.
-TEST_F(EvalCli, rejects_files_without_the_time_or_heading_columns) {
-  write_line_files();
-  const std::string untimed = tmp_.file("untimed.csv", "# no times\nx_m,y_m,yaw_rad\n0,0,0\n");
-  EXPECT_EQ(run("--planned " + planned_ + " --actual " + untimed), 2);
-  EXPECT_EQ(err_, "airpath eval: " + untimed + ":2: the header has no column 't_s' (needed for "
-                  "tracking_rms_mm, heading_rms_deg, moving_rms_mm, time_ratio)\n");
-  EXPECT_EQ(out_, "");
-  const std::string headless = tmp_.file("headless.csv", "t_s,x_m,y_m\n0,0,0\n");
-  EXPECT_EQ(run("--planned " + planned_ + " --actual " + headless), 2);
-  EXPECT_EQ(err_.rfind("airpath eval: " + headless + ":1: the header has no column 'yaw_rad'", 0),
-            0u) << err_;
-  const std::string plan = tmp_.file("plan.csv", "x_m,y_m\n0,0\n1,0\n");
-  EXPECT_EQ(run("--planned " + plan + " --actual " + actual_), 2);
-  EXPECT_EQ(err_.rfind("airpath eval: " + plan + ":1: the header has no column 't_s'", 0), 0u)
-    << err_;
+// t_s and yaw_rad are optional: a pair of x_m,y_m-only files (the points of
+// write_line_files()) is scored (exit 0) with the same RMS, maximum and completion, and the
+// figures that need times or headings are null. An actual file with times but no headings has
+// the time figures but no heading; a plan without times has no tracking and no time ratio.
+TEST_F(EvalCli, accepts_files_without_the_time_or_heading_columns) {
+  std::string planned = "# no times\nx_m,y_m\n";
+  for (int i = 0; i <= 10; ++i) {
+    planned += std::to_string(0.1 * i) + ",0\n";
+  }
+  std::string actual = "y_m,x_m\n";
+  for (int i = 1; i <= 9; ++i) {
+    actual += "0.003," + std::to_string(0.1 * i) + "\n";
+  }
+  const std::string plan_xy = tmp_.file("plan_xy.csv", planned);
+  const std::string actual_xy = tmp_.file("actual_xy.csv", actual);
+  ASSERT_EQ(run("--planned " + plan_xy + " --actual " + actual_xy), 0) << err_;
+  EXPECT_EQ(err_, "");
+  auto j = nlohmann::json::parse(out_);
+  EXPECT_NEAR(j["rms_mm"].get<double>(), 3.0, 1e-9);
+  EXPECT_NEAR(j["max_mm"].get<double>(), 3.0, 1e-9);
+  EXPECT_EQ(j["samples"].get<int>(), 9);
+  EXPECT_NEAR(j["path_length_m"].get<double>(), 1.0, 1e-9);
+  EXPECT_NEAR(j["completion"].get<double>(), 0.9, 1e-9);
+  for (const char* key :
+       {"duration_s", "tracking_rms_mm", "heading_rms_deg", "moving_rms_mm", "time_ratio"}) {
+    EXPECT_TRUE(j[key].is_null()) << key << ": " << j[key];
+  }
+
+  write_line_files();  // timed, with headings
+  const std::string headless =
+    tmp_.file("headless.csv", "t_s,x_m,y_m\n0.5,0.1,0.003\n1,0.2,0.003\n");
+  ASSERT_EQ(run("--planned " + planned_ + " --actual " + headless), 0) << err_;
+  j = nlohmann::json::parse(out_);
+  EXPECT_TRUE(j["heading_rms_deg"].is_null());
+  EXPECT_NEAR(j["tracking_rms_mm"].get<double>(), std::hypot(100.0, 3.0), 1e-6);
+  EXPECT_NEAR(j["time_ratio"].get<double>(), 0.5 / 5.0, 1e-9);
+  ASSERT_EQ(run("--planned " + plan_xy + " --actual " + actual_), 0) << err_;
+  j = nlohmann::json::parse(out_);
+  EXPECT_TRUE(j["tracking_rms_mm"].is_null());
+  EXPECT_TRUE(j["time_ratio"].is_null());
+  EXPECT_NEAR(j["moving_rms_mm"].get<double>(), 3.0, 1e-9);
+  EXPECT_NEAR(j["heading_rms_deg"].get<double>(), 0.0, 1e-12);
 }
 
 // --report writes the same JSON as stdout; --plot writes the figure.

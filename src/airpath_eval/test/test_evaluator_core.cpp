@@ -276,6 +276,26 @@ std::vector<PlannedSample> loop_plan() {
   return out;
 }
 
+// A figure eight (lemniscate of Gerono x = A sin u, y = A sin u cos u, A = 0.5 m, 600 steps of
+// u) that crosses itself at the origin: at u = 0 and 2 pi heading 45 deg, at u = pi 135 deg.
+// The three crossing samples are exactly (0, 0) (sin pi is 1.2e-16 in doubles), so both
+// branches pass through the same point.
+std::vector<PlannedSample> figure_eight_plan() {
+  constexpr double kA = 0.5;
+  constexpr int kSteps = 600;
+  std::vector<PlannedSample> out;
+  for (int i = 0; i <= kSteps; ++i) {
+    const double u = 2.0 * M_PI * i / kSteps;
+    const bool crossing = i % (kSteps / 2) == 0;
+    const double x = crossing ? 0.0 : kA * std::sin(u);
+    const double y = crossing ? 0.0 : kA * std::sin(u) * std::cos(u);
+    const double s = out.empty() ? 0.0 : out.back().s_m + std::hypot(x - out.back().x_m,
+                                                                     y - out.back().y_m);
+    out.push_back({s, s / 0.2, x, y, std::atan2(std::cos(2.0 * u), std::cos(u)), 0.0, 0.2});
+  }
+  return out;
+}
+
 }  // namespace
 
 // On time, 3 mm beside the plan: every distance, in space and in time, is 3 mm; the whole path
@@ -393,6 +413,31 @@ TEST(RunScore, heading_error_follows_a_curved_plan) {
   EXPECT_NEAR(*r.heading_rms_deg, 0.05 * 180.0 / M_PI, 0.01);
 }
 
+// Where the path crosses itself the heading is compared with the tangent at the sample's own
+// place on the path, not the other branch's (90 deg off here): driving the figure eight
+// exactly, or 1 mm to its left (where the crossing samples lie on the other branch), with the
+// planned heading scores ~0 (the nearest point of the whole plan gave 3.7 and 6.4 deg).
+TEST(RunScore, heading_error_at_a_self_crossing_is_against_the_own_branch) {
+  RunData run = timed_run({});
+  run.planned = figure_eight_plan();
+  for (const PlannedSample& p : run.planned) {
+    run.actual.push_back({p.t_s, p.x_m, p.y_m, p.yaw_rad, 0});
+  }
+  const Report exact = evaluate(run);
+  ASSERT_TRUE(exact.heading_rms_deg);
+  EXPECT_NEAR(*exact.heading_rms_deg, 0.0, 1e-9);
+  EXPECT_NEAR(exact.rms_mm, 0.0, 1e-9);
+  EXPECT_NEAR(exact.completion, 1.0, 1e-12);
+  for (ActualSample& a : run.actual) {
+    a.x_m -= 0.001 * std::sin(a.yaw_rad);
+    a.y_m += 0.001 * std::cos(a.yaw_rad);
+  }
+  const Report beside = evaluate(run);
+  ASSERT_TRUE(beside.heading_rms_deg);
+  EXPECT_NEAR(*beside.heading_rms_deg, 0.0, 0.01);
+  EXPECT_NEAR(beside.completion, 1.0, 1e-3);
+}
+
 // Completion follows the path: waiting 10 mm behind the start of a closed loop (right beside
 // its end) is 0, not 1; driving the loop once round is 1.
 TEST(RunScore, completion_is_monotone_progress_not_the_nearest_point) {
@@ -473,4 +518,20 @@ TEST(RunScore, the_summary_of_an_unfinished_run_starts_with_unfinished) {
   const std::string ok = airpath::eval::report_summary(done);
   EXPECT_EQ(ok.rfind("trajectory 7 (tracking) finished: rms 0.000 mm", 0), 0u) << ok;
   EXPECT_EQ(ok.find("UNFINISHED"), std::string::npos) << ok;
+}
+
+// Without sample times (an offline CSV of x_m, y_m only) the log line leaves out the figures
+// that need them instead of printing "n/a" or 0 s.
+TEST(RunScore, the_summary_leaves_out_the_figures_without_times) {
+  RunData run;
+  run.planned = straight_plan();
+  run.actual = offset_run(0.003);
+  for (ActualSample& a : run.actual) {
+    a.t_s = std::nan("");
+    a.yaw_rad = std::nan("");
+  }
+  const Report r = evaluate(run);
+  EXPECT_FALSE(r.tracking_rms_mm || r.duration_s || r.heading_rms_deg);
+  EXPECT_EQ(airpath::eval::report_summary(r),
+            "trajectory 0 () finished: rms 3.000 mm, max 3.000 mm, 81 samples, completion 0.900");
 }

@@ -66,9 +66,10 @@ struct EvalSettings {
 /// them (moving_rms_mm, time_ratio and the offline tracking start).
 inline constexpr double kMovingSpeedMPerS = 0.001;   ///< |v| >= 1 mm/s
 inline constexpr double kMovingRateRadPerS = 0.001;  ///< |w| >= 1 mrad/s
-/// Half width of the arc-length window in which completion follows the actual path along the
-/// plan (plus twice the distance moved since the previous sample), so that progress cannot
-/// jump to another part of the curve that passes close by (a loop's start and end), m.
+/// Half width of the arc-length window in which completion and the heading error follow the
+/// actual path along the plan (plus twice the distance moved since the previous sample), so
+/// that the projection cannot jump to another part of the curve that passes close by (a loop's
+/// start and end, the other branch of a crossing), m.
 inline constexpr double kProgressWindowM = 0.1;
 
 /// The figures of one driven path against the plan: report.json's top level for the actual
@@ -83,8 +84,9 @@ struct PathMetrics {
   /// RMS distance of each actual sample (time t) to the planned position at t - t0 (t0: the
   /// first FOLLOWING, t = 0 of the run; offline, the first motion); none without times.
   std::optional<double> tracking_rms_mm;
-  /// RMS of the heading error against the planned tangent at the nearest point of the plan,
-  /// degrees; none without actual headings.
+  /// RMS of the heading error against the planned tangent at the sample's place on the plan
+  /// (the windowed projection of 'completion', so not the other branch where the path crosses
+  /// itself), degrees; none without actual headings.
   std::optional<double> heading_rms_deg;
   /// rms_mm over the samples where the robot moves; none without times or motion.
   std::optional<double> moving_rms_mm;
@@ -137,7 +139,8 @@ PathMetrics path_metrics(const std::vector<PlannedSample>& planned,
 std::string report_json(const Report& report);
 
 /// The one line the evaluator logs for a run (without the folder): a run that did not finish
-/// starts with "UNFINISHED: " and its reason, completion and goal error.
+/// starts with "UNFINISHED: " and its reason, completion and goal error; tracking and duration
+/// are left out when they are unknown (no sample times).
 std::string report_summary(const Report& report);
 
 /// The planned and actual positions of 'run' (map, m).

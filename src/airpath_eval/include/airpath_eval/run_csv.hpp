@@ -4,9 +4,7 @@
 
 #include <istream>
 #include <ostream>
-#include <span>
 #include <string>
-#include <string_view>
 #include <vector>
 
 #include "airpath_eval/evaluator_core.hpp"
@@ -28,14 +26,11 @@ void write_actual_csv(std::ostream& out, const std::vector<ActualSample>& sample
 /// names are ignored. A missing s_m is the cumulative chord length; other missing or empty
 /// optional fields read as NaN. Throws planning::CsvError ("SOURCE:LINE: problem") for a
 /// missing header or column, a wrong field count, a field that is not a number, a non-finite
-/// x_m/y_m, or no samples. Optional columns named in 'needed' must be present too (checked
-/// after the rows, "SOURCE:HEADER_LINE: the header has no column 't_s' (needed for ...)").
-std::vector<PlannedSample> read_planned_csv(std::istream& in, const std::string& source,
-                                            std::span<const std::string_view> needed = {});
+/// x_m/y_m, or no samples.
+std::vector<PlannedSample> read_planned_csv(std::istream& in, const std::string& source);
 
 /// Reads actual samples like read_planned_csv() (x_m, y_m required; t_s and yaw_rad optional).
-std::vector<ActualSample> read_actual_csv(std::istream& in, const std::string& source,
-                                          std::span<const std::string_view> needed = {});
+std::vector<ActualSample> read_actual_csv(std::istream& in, const std::string& source);
 
 }  // namespace airpath::eval
 
