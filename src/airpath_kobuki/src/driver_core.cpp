@@ -233,8 +233,21 @@ Velocity DriverCore::shape(int64_t now_ns) {
   return limiter_.step(t, dt);
 }
 
+Velocity DriverCore::compensate(const Velocity& v) const {
+  const OdometryCore::Config& o = config_.odometry;
+  if (!config_.compensate_commands ||
+      (o.left_wheel_scale == 1.0 && o.right_wheel_scale == 1.0 && o.wheel_base_m == kWheelBaseM)) {
+    return v;
+  }
+  // The ground speeds of the wheels 'v' needs over the true track, then what each wheel must
+  // turn for them, then the (v, w) the firmware turns the wheels so for with its nominal base.
+  const double left = (v.v_m_s - 0.5 * o.wheel_base_m * v.w_rad_s) / o.left_wheel_scale;
+  const double right = (v.v_m_s + 0.5 * o.wheel_base_m * v.w_rad_s) / o.right_wheel_scale;
+  return {0.5 * (left + right), (right - left) / kWheelBaseM};
+}
+
 void DriverCore::append_command(int64_t now_ns, std::vector<uint8_t>& tx) {
-  const Velocity v = shape(now_ns);
+  const Velocity v = compensate(shape(now_ns));
   last_bc_ = base_control_from_velocity(v.v_m_s, v.w_rad_s);
   append(tx, encode_command(last_bc_));
   ++commands_sent_;

@@ -433,6 +433,7 @@ void KobukiDriver::configure(core::Context& ctx) {
   dc.odometry.left_wheel_scale = c.left_wheel_scale;
   dc.odometry.right_wheel_scale = c.right_wheel_scale;
   dc.odometry.gyro_scale = c.gyro_scale;
+  dc.compensate_commands = c.compensate_commands;
   s.core = std::make_unique<DriverCore>(dc);
   s.backoff = Backoff(c.retry_initial_s, c.retry_max_s);
 

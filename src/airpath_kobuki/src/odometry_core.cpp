@@ -9,12 +9,11 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kCdegToRad = kPi / 18000.0;
 
-/// Signed difference of two u16 counters that may have wrapped either way.
-int delta16(uint16_t now, uint16_t before) {
+}  // namespace
+
+int tick_delta(uint16_t now, uint16_t before) noexcept {
   return static_cast<int16_t>(static_cast<uint16_t>(now - before));
 }
-
-}  // namespace
 
 double wrap_angle(double a) noexcept {
   a = std::fmod(a + kPi, 2.0 * kPi);
@@ -65,11 +64,11 @@ const OdometryEstimate& OdometryCore::update(const BasicSensorData& basic,
     }
     return e;
   }
-  const double dl = delta16(basic.left_encoder, last_left_) * config_.tick_to_m *
+  const double dl = tick_delta(basic.left_encoder, last_left_) * config_.tick_to_m *
                     config_.left_wheel_scale;
-  const double dr = delta16(basic.right_encoder, last_right_) * config_.tick_to_m *
+  const double dr = tick_delta(basic.right_encoder, last_right_) * config_.tick_to_m *
                     config_.right_wheel_scale;
-  const int dt_ms = delta16(basic.timestamp_ms, last_stamp_ms_);
+  const int dt_ms = tick_delta(basic.timestamp_ms, last_stamp_ms_);
   last_left_ = basic.left_encoder;
   last_right_ = basic.right_encoder;
   last_stamp_ms_ = basic.timestamp_ms;

@@ -451,3 +451,37 @@ TEST(SimKobukiCore, odometry_with_the_matching_constants_recovers_the_truth) {
     EXPECT_GT(heading_error(odos[k]), 2e-2) << k;
   }
 }
+
+// The driver's command compensation with the calibrated constants makes the robot drive what is
+// commanded; without it a robot with uneven wheels and a wider track turns less and curves.
+TEST(SimKobukiCore, compensated_commands_drive_the_commanded_motion_on_a_calibrated_robot) {
+  SimKobukiCore::Config c = quiet();
+  c.left_wheel_scale = 1.01;
+  c.right_wheel_scale = 0.99;
+  c.wheel_base_m = 0.235;
+  auto drive = [&](bool compensate) {
+    SimKobukiCore sim(c, 0);
+    DriverCore::Config dc;
+    dc.odometry.left_wheel_scale = c.left_wheel_scale;
+    dc.odometry.right_wheel_scale = c.right_wheel_scale;
+    dc.odometry.wheel_base_m = c.wheel_base_m;
+    dc.compensate_commands = compensate;
+    DriverCore driver(dc);
+    std::vector<uint8_t> tx = driver.connect(0);
+    sim.receive(tx, 0);
+    for (int t = 20; t <= 4000; t += 20) {
+      const std::vector<uint8_t> packet = sim.step(t * kMs);
+      tx.clear();
+      driver.receive(packet, t * kMs, tx, [](const Feedback&) {});
+      driver.command({0.15, 0.6}, t * kMs, tx);
+      sim.receive(tx, t * kMs);
+    }
+    return sim.truth();
+  };
+  const SimTruth on = drive(true);
+  const SimTruth off = drive(false);
+  // Steady state after 4 s: within the firmware's 1 mm/s quantisation of the command.
+  EXPECT_NEAR(on.v_m_s, 0.15, 0.002);
+  EXPECT_NEAR(on.w_rad_s, 0.6, 0.01);
+  EXPECT_GT(std::abs(off.w_rad_s - 0.6), 0.02);  // 230/235 and the uneven wheels: 4 % off
+}

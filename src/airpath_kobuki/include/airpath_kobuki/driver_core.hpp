@@ -99,6 +99,11 @@ class DriverCore {
     /// While a wheel is dropped (robot lifted), refuse all motion.
     bool stop_on_wheel_drop = true;
     OdometryCore::Config odometry;
+    /// Send what makes the ground move as commanded on the calibrated robot: the odometry's
+    /// wheel scales and track say how far each wheel carries the robot, and the firmware turns
+    /// them as its nominal 230 mm base says (kobuki.md §2.2). With the nominal constants the
+    /// commands are sent as they are.
+    bool compensate_commands = true;
   };
 
   /// What the link is doing.
@@ -162,6 +167,9 @@ class DriverCore {
  private:
   /// The velocity to send now: target or zero, clamped, gated, limited.
   Velocity shape(int64_t now_ns);
+  /// 'v' as the firmware must be asked for it so that the ground moves as 'v' says (see
+  /// Config::compensate_commands).
+  Velocity compensate(const Velocity& v) const;
   void append_command(int64_t now_ns, std::vector<uint8_t>& tx);
   void update_fault();
   void handle_packet(std::span<const uint8_t> payload, int64_t now_ns, std::vector<uint8_t>& tx,

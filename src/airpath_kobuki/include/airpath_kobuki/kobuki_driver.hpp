@@ -46,6 +46,7 @@ class KobukiDriver : public core::Component {
     double left_wheel_scale = 1.0;
     double right_wheel_scale = 1.0;
     double gyro_scale = 1.0;
+    bool compensate_commands = true;
     bool block_forward_on_bumper_or_cliff = true;
     bool stop_on_wheel_drop = true;
     double state_period_s = 1.0;
@@ -77,6 +78,8 @@ class KobukiDriver : public core::Component {
         "odometry travel of the right wheel over its encoder travel (calibration, 0.5..1.5)");
       a("gyro_scale", gyro_scale, "",
         "gyro reading over the true yaw rate: gyro angles and rates are divided by it (0.5..1.5)");
+      a("compensate_commands", compensate_commands, "",
+        "send what moves the ground as commanded with the wheel scales and wheel_base_m");
       a("block_forward_on_bumper_or_cliff", block_forward_on_bumper_or_cliff, "",
         "refuse forward motion while a bumper or cliff sensor fires");
       a("stop_on_wheel_drop", stop_on_wheel_drop, "", "refuse all motion while a wheel is dropped");

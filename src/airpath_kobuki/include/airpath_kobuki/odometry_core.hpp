@@ -81,6 +81,10 @@ class OdometryCore {
 /// Wraps 'a' to [-pi, pi).
 double wrap_angle(double a) noexcept;
 
+/// Signed difference 'now' - 'before' of two u16 encoder counters that may have wrapped either
+/// way (exact for |difference| < 32768).
+int tick_delta(uint16_t now, uint16_t before) noexcept;
+
 }  // namespace airpath::kobuki
 
 #endif  // AIRPATH_KOBUKI__ODOMETRY_CORE_HPP_

@@ -29,6 +29,9 @@ inline constexpr size_t kMaxPayload = 255;
 inline constexpr size_t kMaxPacket = kMaxPayload + 4;
 
 inline constexpr double kWheelBaseM = 0.230;
+/// Radius of the Kobuki's round body (Kobuki user guide, hardware specification: 351.5 mm
+/// diameter), for keeping it inside a free area.
+inline constexpr double kRobotRadiusM = 0.17575;
 inline constexpr double kWheelRadiusM = 0.035;
 /// Encoder tick to wheel angle, rad (kobuki_core).
 inline constexpr double kTickToRad = 0.002436916871363930187454;
