@@ -24,6 +24,7 @@ const std::vector<std::string> kWorld = {
   "--set", "sim_kobuki.right_wheel_scale=0.993", "--set", "sim_kobuki.wheel_base_m=0.2335",
   "--set", "sim_kobuki.gyro_scale=1.012",      "--set", "sim_motive.body_to_base_x_m=-0.021",
   "--set", "sim_motive.body_to_base_y_m=0.013", "--set", "sim_motive.body_to_base_yaw_rad=0.0297",
+  "--set", "sim_motive.unreported_latency_s=0.006",
 };
 
 class Calibrate : public SystemTest {
@@ -54,6 +55,8 @@ TEST_F(Calibrate, estimates_a_robot_it_is_not_told_and_the_run_uses_them) {
   EXPECT_NEAR(value("body_to_base_x_m"), -0.021, 0.001);
   EXPECT_NEAR(value("body_to_base_y_m"), 0.013, 0.001);
   EXPECT_NEAR(value("body_to_base_yaw_rad"), 0.0297, 0.2 * kDeg);
+  // Against the odometry's stamps, which the pipeline delays a little too.
+  EXPECT_NEAR(value("mocap_latency_s"), 0.006, 0.002);
   EXPECT_LE(j.at("driving_s").get<double>(), 60.0);
   EXPECT_TRUE(std::filesystem::exists(dir_ / "calibration.png"));
   EXPECT_NE((cal.out + cal.err).find("pose_fusion.body_to_base_x_m"), std::string::npos) << (cal.out + cal.err);

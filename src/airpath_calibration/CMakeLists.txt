@@ -17,18 +17,18 @@ find_package(CLI11 REQUIRED)
 set(warnings -Wall -Wextra -Wpedantic -Werror)
 
 # The excitation, the estimators and the plot (no DDS); used by the component and the tests.
-add_library(airpath_calibration_core SHARED src/excitation_core.cpp src/calibration_core.cpp
-  src/calibration_plot.cpp)
+add_library(airpath_calibration_core SHARED src/excitation_core.cpp src/calibration_run.cpp
+  src/calibration_core.cpp src/calibration_plot.cpp)
 target_include_directories(airpath_calibration_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(airpath_calibration_core PUBLIC airpath_kobuki::airpath_kobuki
-  PRIVATE Eigen3::Eigen ${OpenCV_LIBS})
+  PRIVATE airpath_mocap::airpath_mocap_core Eigen3::Eigen ${OpenCV_LIBS} nlohmann_json::nlohmann_json)
 target_compile_options(airpath_calibration_core PRIVATE ${warnings})
 
 # The excitation on a simulated Kobuki and mocap, on simulated time (tests, benchmarks).
 add_library(airpath_calibration_sim SHARED src/sim_recording.cpp)
 target_link_libraries(airpath_calibration_sim PUBLIC airpath_calibration_core
-  airpath_kobuki::airpath_kobuki)
+  airpath_kobuki::airpath_kobuki PRIVATE airpath_mocap::airpath_mocap_core)
 target_compile_options(airpath_calibration_sim PRIVATE ${warnings})
 
 # The component, loaded by the host by name.

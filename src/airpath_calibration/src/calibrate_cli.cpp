@@ -108,6 +108,7 @@ int main(int argc, char** argv) {
   std::vector<Row> rows;
   fs::path out_path;
   fs::path result_file;
+  std::error_code ec;
   std::string follower, fusion, driver;
   try {
     std::vector<airpath::cli::ParamOverride> overrides;
@@ -126,7 +127,20 @@ int main(int argc, char** argv) {
     }
     deploy = airpath::cli::load_deploy(deploy_file, overrides);
     if (const char* d = std::getenv(kDomainEnv); d != nullptr && *d != '\0') {
-      deploy.domain_id = static_cast<dds_domainid_t>(std::stoul(d));
+      char* end = nullptr;
+      const unsigned long id = std::strtoul(d, &end, 10);
+      if (*end != '\0' || id > 230) {
+        std::cerr << "airpath calibrate: " << kDomainEnv << "='" << d
+                  << "' is not a DDS domain id (0..230)\n";
+        return airpath::core::kExitBadInput;
+      }
+      deploy.domain_id = static_cast<dds_domainid_t>(id);
+    }
+    // Every instance's parameters are checked against its component's schema first, so the
+    // values read below are of the right type and range.
+    const airpath::core::ComponentIndex index;
+    for (const auto& p : deploy.processes) {
+      airpath::cli::check_components(deploy, p, index);
     }
     const auto* drv = find_type(deploy, "airpath_kobuki::KobukiDriver");
     const auto* fus = find_type(deploy, "airpath_mocap::PoseFusion");
@@ -149,7 +163,6 @@ int main(int argc, char** argv) {
 
     // Output paths are checked before anything starts: nothing is driven to be lost.
     out_path = fs::absolute(out).lexically_normal();
-    std::error_code ec;
     if (fs::is_directory(out_path, ec)) {
       throw DeployError(out, 0, "--out must name a params file, not a folder");
     }
@@ -222,13 +235,15 @@ int main(int argc, char** argv) {
     cal.params = YAML::Node(YAML::NodeType::Map);
     cal.params["result_file"] = result_file.string();
     cal.params["room_m"] = room_m;
-    cal.params["rigid_body_id"] =
-      fus->params.IsMap() && fus->params["rigid_body_id"] ? fus->params["rigid_body_id"].as<int>() : 1;
+    // The calibrator takes the robot and rigid body the deploy's driver and fusion use (their
+    // own defaults when the deploy does not set them).
+    for (const auto& [inst, key] : {std::pair{drv, "robot_id"}, std::pair{fus, "rigid_body_id"}}) {
+      if (inst->params.IsMap() && inst->params[key]) {
+        cal.params[key] = inst->params[key];
+      }
+    }
     cal.params["driver_gyro_scale"] = param_or(drv, "gyro_scale", 1.0);
-    cal.params["fusion_mocap_latency_s"] = param_or(fus, "mocap_latency_s", 0.0);
     process.spec.instances.push_back(cal);
-
-    const airpath::core::ComponentIndex index;
     airpath::cli::check_components(deploy, process, index);
     airpath::cli::check_cyclone_config(deploy);
     if (!deploy.cyclone_config.empty()) {
@@ -240,6 +255,11 @@ int main(int argc, char** argv) {
     if (code != 0) {
       std::cerr << "airpath calibrate: no params file written (see the error above)\n";
       return code;
+    }
+    if (!fs::exists(result_file, ec)) {
+      std::cerr << "airpath calibrate: stopped before the calibration finished: robot stopped, "
+                   "no params file written\n";
+      return airpath::core::kExitFailure;
     }
   } catch (const DeployError& e) {
     std::cerr << e.what() << '\n';
@@ -274,6 +294,27 @@ int main(int argc, char** argv) {
     if (!r.instance.empty()) {
       entries.push_back({r.instance, r.param, num(v, 7), "+- " + num(s, 2) + " (1 sigma)"});
     }
+  }
+  // The deploy must accept what is written: the values go through the components' schemas
+  // once more (a follower's latency bounds, a driver's scale range, ...).
+  try {
+    std::vector<airpath::cli::ParamOverride> with = deploy.overrides;
+    for (const auto& e : entries) {
+      airpath::cli::ParamOverride o;
+      o.instance = e.instance;
+      o.param = e.param;
+      o.value = e.value;
+      with.push_back(std::move(o));
+    }
+    const airpath::cli::Deploy checked = airpath::cli::load_deploy(deploy_file, with);
+    const airpath::core::ComponentIndex index;
+    for (const auto& p : checked.processes) {
+      airpath::cli::check_components(checked, p, index);
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "airpath calibrate: the deploy does not accept the estimates (" << e.what()
+              << "); no params file written\n";
+    return airpath::core::kExitFailure;
   }
   try {
     airpath::cli::write_params_file(

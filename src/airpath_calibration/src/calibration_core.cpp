@@ -11,7 +11,11 @@
 #include <numeric>
 #include <sstream>
 
+#include <nlohmann/json.hpp>
+
 #include "airpath_kobuki/driver_core.hpp"
+#include "airpath_kobuki/odometry_core.hpp"
+#include "airpath_mocap/frames_core.hpp"
 
 namespace airpath::calibration {
 namespace {
@@ -25,7 +29,7 @@ std::string num(double x, int precision = 3) {
   return os.str();
 }
 
-double wrap(double a) { return std::remainder(a, 2.0 * kPi); }
+double wrap(double a) { return kobuki::wrap_angle(a); }
 
 double seconds(int64_t t_ns, int64_t start_ns) {
   return static_cast<double>(t_ns - start_ns) * 1e-9;
@@ -82,10 +86,8 @@ Series series_of(const Recording& r, double tick_to_m) {
   for (size_t i = 0; i < r.odometry.size(); ++i) {
     const OdometrySample& o = r.odometry[i];
     if (i > 0) {
-      // u16 counters: the int16 difference survives the wrap (kobuki.md §4).
-      left += static_cast<int16_t>(static_cast<uint16_t>(o.left_ticks - r.odometry[i - 1].left_ticks));
-      right +=
-        static_cast<int16_t>(static_cast<uint16_t>(o.right_ticks - r.odometry[i - 1].right_ticks));
+      left += kobuki::tick_delta(o.left_ticks, r.odometry[i - 1].left_ticks);
+      right += kobuki::tick_delta(o.right_ticks, r.odometry[i - 1].right_ticks);
     }
     s.odom_t.push_back(seconds(o.t_ns, r.start_ns));
     s.left_m.push_back(static_cast<double>(left) * tick_to_m);
@@ -231,7 +233,8 @@ std::vector<double> range(double lo, double hi, double step) {
 /// Dead time and lag with their uncertainty (Gauss-Newton: cov = 2 s^2 H^-1 of the cost).
 void fit_actuator(const WheelFit& fit, const Nominal& nominal, CalibrationResult& out) {
   // Coarse grid: lag in 5 ms, dead time in 2 ms.
-  const std::vector<double> lat_coarse = range(0.0, nominal.max_latency_s, 0.002);
+  const std::vector<double> lat_coarse =
+    range(nominal.min_latency_s, nominal.max_latency_s, 0.002);
   double best = std::numeric_limits<double>::infinity();
   double best_lag = 0.0;
   double best_lat = 0.0;
@@ -244,9 +247,10 @@ void fit_actuator(const WheelFit& fit, const Nominal& nominal, CalibrationResult
       best_lat = lat_coarse[static_cast<size_t>(it - c.begin())];
     }
   }
-  if (best_lat <= 0.0 || best_lat >= nominal.max_latency_s - 1e-9) {
-    throw CalibrationError("the dead time estimate is at its search bound (" +
-                           num(best_lat) + " s of 0.." + num(nominal.max_latency_s) +
+  if (best_lat <= nominal.min_latency_s + 1e-9 || best_lat >= nominal.max_latency_s - 1e-9) {
+    throw CalibrationError("the dead time estimate is at its search bound (" + num(best_lat) +
+                           " s of " + num(nominal.min_latency_s) + ".." +
+                           num(nominal.max_latency_s) +
                            " s): the wheels do not follow the commands as a Kobuki's do");
   }
   if (best_lag >= nominal.max_lag_s - 1e-9) {
@@ -361,6 +365,21 @@ std::vector<Snapshot> snapshots(const Series& s, const Excitation& ex, std::vect
     out.push_back(snap);
   }
   return out;
+}
+
+/// Every estimate of 'r' with its name, in the order of CalibrationResult.
+std::vector<std::pair<const char*, const Estimate*>> estimates(const CalibrationResult& r) {
+  return {{"latency_s", &r.latency_s},
+          {"wheel_lag_s", &r.wheel_lag_s},
+          {"left_wheel_scale", &r.left_wheel_scale},
+          {"right_wheel_scale", &r.right_wheel_scale},
+          {"wheel_base_m", &r.wheel_base_m},
+          {"gyro_scale", &r.gyro_scale},
+          {"gyro_bias_rad_s", &r.gyro_bias_rad_s},
+          {"body_to_base_x_m", &r.body_to_base_x_m},
+          {"body_to_base_y_m", &r.body_to_base_y_m},
+          {"body_to_base_yaw_rad", &r.body_to_base_yaw_rad},
+          {"mocap_latency_s", &r.mocap_latency_s}};
 }
 
 }  // namespace
@@ -500,8 +519,8 @@ CalibrationResult estimate(const Recording& r, const Excitation& ex, const Nomin
 
     // base_link at each snapshot.
     auto base = [&](const Snapshot& sn) {
-      return std::array<double, 2>{sn.x + std::cos(sn.yaw) * bx - std::sin(sn.yaw) * by,
-                                   sn.y + std::sin(sn.yaw) * bx + std::cos(sn.yaw) * by};
+      const mocap::Pose2 p = mocap::compose({sn.x, sn.y, sn.yaw}, {bx, by, 0.0});
+      return std::array<double, 2>{p.x_m, p.y_m};
     };
     // Heading offset from the straight runs' chords.
     double ss = 0.0;
@@ -651,12 +670,32 @@ CalibrationResult estimate(const Recording& r, const Excitation& ex, const Nomin
       }
     }
     const double s2m = c[i] / std::max(1.0, n - 5.0);
-    out.mocap_latency_s = {nominal.mocap_latency_s + v.x,
+    out.mocap_latency_s = {v.x,
                            v.curvature > 0.0 ? std::sqrt(2.0 * s2m / v.curvature) : 0.0};
     out.trace.mocap_shift_grid_s = shifts;
     out.trace.mocap_shift_cost = c;
   }
+  for (const auto& [name, e] : estimates(out)) {
+    if (!std::isfinite(e->value) || !std::isfinite(e->sigma)) {
+      throw CalibrationError("the " + std::string(name) + " estimate is not a number: the "
+                             "recording does not determine it (did the robot drive the whole "
+                             "excitation?)");
+    }
+  }
   return out;
+}
+
+std::string result_json(const CalibrationResult& result, const Recording& recording,
+                        const Excitation& excitation) {
+  nlohmann::json j;
+  for (const auto& [name, e] : estimates(result)) {
+    j[name] = {{"value", e->value}, {"sigma", e->sigma}};
+  }
+  j["wheel_rms_m_s"] = result.wheel_rms_m_s;
+  j["driving_s"] = excitation.driving_s();
+  j["odometry_samples"] = recording.odometry.size();
+  j["mocap_samples"] = recording.mocap.size();
+  return j.dump(2) + "\n";
 }
 
 }  // namespace airpath::calibration

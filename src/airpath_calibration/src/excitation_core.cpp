@@ -4,6 +4,7 @@
 #include <string>
 
 #include "airpath_calibration/calibration_core.hpp"
+#include "airpath_kobuki/protocol_core.hpp"
 
 namespace airpath::calibration {
 namespace {
@@ -32,18 +33,19 @@ void Excitation::Config::validate() const {
   check(in(first_rest_s, 1.0, 10.0), "first_rest_s must be 1..10 s");
   check(in(rest_s, 0.5, 10.0), "rest_s must be 0.5..10 s");
   check(in(accel_fraction, 0.1, 1.0), "accel_fraction must be 0.1..1");
-  check(in(linear_accel_m_s2, 0.05, 5.0) && in(linear_decel_m_s2, 0.05, 5.0) &&
-          in(angular_accel_rad_s2, 0.5, 20.0) && in(angular_decel_rad_s2, 0.5, 20.0),
+  check(in(limits.linear_accel_m_s2, 0.05, 5.0) && in(limits.linear_decel_m_s2, 0.05, 5.0) &&
+          in(limits.angular_accel_rad_s2, 0.5, 20.0) &&
+          in(limits.angular_decel_rad_s2, 0.5, 20.0),
         "the acceleration limits must be positive (0.05..5 m/s^2, 0.5..20 rad/s^2)");
 }
 
 Excitation::Excitation(const Config& config) : config_(config) {
   config_.validate();
   const double f = config_.accel_fraction;
-  const double la = f * config_.linear_accel_m_s2;
-  const double ld = f * config_.linear_decel_m_s2;
-  const double aa = f * config_.angular_accel_rad_s2;
-  const double ad = f * config_.angular_decel_rad_s2;
+  const double la = f * config_.limits.linear_accel_m_s2;
+  const double ld = f * config_.limits.linear_decel_m_s2;
+  const double aa = f * config_.limits.angular_accel_rad_s2;
+  const double ad = f * config_.limits.angular_decel_rad_s2;
   const double turn = 2.0 * kPi * config_.spin_turns;
   add_rest(config_.first_rest_s);
   add_move(PhaseKind::kSpin, 1.0, turn, config_.spin_rate_rad_s, aa, ad);
@@ -84,8 +86,8 @@ void Excitation::add_move(PhaseKind kind, double sign, double amount, double cru
 void Excitation::add_steps(double sign) {
   const double lo = config_.step_low_rad_s;
   const double hi = config_.step_high_rad_s;
-  const double a = config_.accel_fraction * config_.angular_accel_rad_s2;
-  const double d = config_.accel_fraction * config_.angular_decel_rad_s2;
+  const double a = config_.accel_fraction * config_.limits.angular_accel_rad_s2;
+  const double d = config_.accel_fraction * config_.limits.angular_decel_rad_s2;
   const double hold = config_.step_hold_s;
   Profile p{duration_s_, {}, {}, true};
   double t = 0.0;
@@ -107,6 +109,10 @@ void Excitation::add_steps(double sign) {
   duration_s_ += t;
   driving_s_ += t;
   add_rest(config_.rest_s);
+}
+
+double Excitation::room_needed_m() const noexcept {
+  return 2.0 * (reach_m() + kobuki::kRobotRadiusM);
 }
 
 Twist Excitation::command(double t_s) const {

@@ -5,6 +5,9 @@
 #include <random>
 #include <vector>
 
+#include "airpath_kobuki/odometry_core.hpp"
+#include "airpath_mocap/frames_core.hpp"
+
 namespace airpath::calibration {
 namespace {
 constexpr int64_t kMs = 1'000'000;
@@ -53,18 +56,15 @@ Recording record_excitation(const SimWorld& world, const Excitation& excitation)
     if (now >= next_mocap_ns) {
       robot.advance(now);
       const kobuki::SimTruth& t = robot.truth();
-      // The rigid body: base_link = body + R(yaw_body) (bx, by), yaw_base = yaw_body + btheta.
-      const double yaw_body = t.yaw_rad - world.body_to_base_yaw_rad;
-      const double c = std::cos(yaw_body);
-      const double s = std::sin(yaw_body);
-      const double bx = world.body_to_base_x_m;
-      const double by = world.body_to_base_y_m;
+      // The rigid body: base_link = body (+) body_to_base, so body = base_link (+) its inverse.
+      const mocap::Pose2 body = mocap::compose(
+        {t.x_m, t.y_m, t.yaw_rad},
+        mocap::inverse({world.body_to_base_x_m, world.body_to_base_y_m, world.body_to_base_yaw_rad}));
       MocapSample m;
       m.t_ns = now + std::llround(world.mocap_stamp_late_s * 1e9);
-      m.x_m = t.x_m - (c * bx - s * by) + world.mocap_noise_m * normal(rng);
-      m.y_m = t.y_m - (s * bx + c * by) + world.mocap_noise_m * normal(rng);
-      m.yaw_rad = std::remainder(yaw_body + world.mocap_heading_noise_rad * normal(rng),
-                                 2.0 * 3.14159265358979323846);
+      m.x_m = body.x_m + world.mocap_noise_m * normal(rng);
+      m.y_m = body.y_m + world.mocap_noise_m * normal(rng);
+      m.yaw_rad = kobuki::wrap_angle(body.yaw_rad + world.mocap_heading_noise_rad * normal(rng));
       rec.mocap.push_back(m);
       ++mocap_count;
       next_mocap_ns = std::llround(static_cast<double>(mocap_count) * 1e9 / world.mocap_rate_hz);

@@ -3,6 +3,7 @@
 #define AIRPATH_CALIBRATION__CALIBRATION_CORE_HPP_
 
 #include <cstdint>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -59,10 +60,7 @@ class Excitation {
     double first_rest_s = 2.0;          ///< rest before the first motion (gyro bias, start pose)
     double rest_s = 1.5;                ///< rest after each motion (the robot must settle in it)
     double accel_fraction = 0.8;        ///< ramps at this fraction of the acceleration limits
-    double linear_accel_m_s2 = 0.5;     ///< the limits the ramps stay under (driver defaults)
-    double linear_decel_m_s2 = 0.6;
-    double angular_accel_rad_s2 = 3.5;
-    double angular_decel_rad_s2 = 4.2;
+    kobuki::AccelerationLimits limits;  ///< the limits the ramps stay under (driver defaults)
 
     /// Throws std::invalid_argument naming the first bad field.
     void validate() const;
@@ -78,6 +76,8 @@ class Excitation {
   const std::vector<Phase>& phases() const noexcept { return phases_; }
   /// Largest distance of base_link from its start under the nominal model, m.
   double reach_m() const noexcept { return config_.straight_m; }
+  /// Side of the free square around the start the robot needs (its body included), m.
+  double room_needed_m() const noexcept;
   const Config& config() const noexcept { return config_; }
 
  private:
@@ -138,8 +138,10 @@ struct Nominal {
   double tick_to_m = 0.0;           ///< encoder travel per tick (kobuki kTickToM)
   double wheel_base_m = 0.230;      ///< what the firmware converts (v, w) with (kobuki.md §2.2)
   double gyro_scale = 1.0;          ///< the driver's gyro_scale during the recording
-  double mocap_latency_s = 0.0;     ///< pose fusion's mocap_latency_s during the recording
-  double max_latency_s = 0.6;       ///< dead time search range [0, max]
+  /// Dead time search range: the path follower's latency_min_s and latency_max_s (defaults),
+  /// so that every estimate is one the follower accepts.
+  double min_latency_s = 0.02;
+  double max_latency_s = 0.5;
   double max_lag_s = 0.2;           ///< wheel lag search range [0, max]
   /// The firmware's acceleration limits on (v, w), applied before the lag as SimKobukiCore and
   /// the follower's ActuatorModel do.
@@ -173,7 +175,10 @@ struct CalibrationResult {
   Estimate body_to_base_x_m;   ///< base_link in the rigid body's frame (pose_fusion)
   Estimate body_to_base_y_m;
   Estimate body_to_base_yaw_rad;
-  Estimate mocap_latency_s;    ///< mocap stamps lag the odometry's by this (pose_fusion)
+  /// The rigid body's stamps (as the NatNet client gives them) are this much later than the
+  /// pose they carry, against the odometry's (pose_fusion.mocap_latency_s, which subtracts it
+  /// from these same raw stamps: the value is absolute, not relative to the fusion's setting).
+  Estimate mocap_latency_s;
   double wheel_rms_m_s = 0.0;  ///< rms of the wheel-speed fit
   int rest_snapshots = 0;
   FitTrace trace;
@@ -196,9 +201,69 @@ struct CalibrationResult {
 ///   during spins.
 /// Throws CalibrationError with one line for a recording that does not support the estimates
 /// (no odometry or mocap, wheels that did not turn, a body that did not move, a robot still
-/// moving at a rest, an estimate at its search bound).
+/// moving at a rest, an estimate at its search bound or not a number).
 CalibrationResult estimate(const Recording& recording, const Excitation& excitation,
                            const Nominal& nominal);
+
+/// calibration.json: every estimate as {"value", "sigma"} under its CalibrationResult name, and
+/// the recording's size (driving_s, odometry_samples, mocap_samples, wheel_rms_m_s).
+std::string result_json(const CalibrationResult& result, const Recording& recording,
+                        const Excitation& excitation);
+
+/// The calibration drive without DDS: the component feeds it odometry, rigid body poses, the
+/// robot's safety state and its clock, and sends the command each tick returns.
+///
+/// Waiting: zero, until odometry and a tracked pose are both fresher than 'stale_s' and no
+/// safety input is set (failed after 'wait_s'). Driving: the excitation's command at the time
+/// since it started, while recording; failed (zero, one line) when the odometry or the rigid
+/// body is older than 'stale_s', a safety input is set, the wheels have not turned 1 s after
+/// the first motion command, or the rigid body leaves the square of side 'room_m' around its
+/// start. Done: zero, once the excitation and 0.2 s more have passed.
+class CalibrationRun {
+ public:
+  struct Settings {
+    double room_m = 1.0;
+    double wait_s = 10.0;
+    double stale_s = 0.3;
+    int32_t rigid_body_id = 1;  ///< named in the messages
+  };
+  enum class Stage { kWaiting, kDriving, kDone, kFailed };
+
+  /// Throws std::invalid_argument when the excitation does not fit 'room_m'.
+  CalibrationRun(const Excitation& excitation, const Settings& settings, int64_t start_ns);
+
+  void on_odometry(const OdometrySample& sample, int64_t now_ns);
+  void on_mocap(const MocapSample& sample, int64_t now_ns);
+  /// The robot's safety fault ("bumper pressed", ...), empty when clear.
+  void on_safety(std::string fault) { safety_ = std::move(fault); }
+
+  /// The command to send at 'now_ns' (zero unless driving); a driving command is recorded with
+  /// 'now_ns' as its stamp, so send it stamped 'now_ns' too.
+  Twist tick(int64_t now_ns);
+
+  Stage stage() const noexcept { return stage_; }
+  /// Why it failed (one line), empty otherwise.
+  const std::string& error() const noexcept { return error_; }
+  const Recording& recording() const noexcept { return rec_; }
+  const Excitation& excitation() const noexcept { return excitation_; }
+
+ private:
+  Twist fail(std::string why);
+  Twist record(int64_t now_ns, const Twist& command);
+
+  Excitation excitation_;
+  Settings settings_;
+  Recording rec_;
+  Stage stage_ = Stage::kWaiting;
+  std::string error_;
+  std::string safety_;
+  int64_t start_ns_;
+  int64_t last_odometry_ns_ = -1;
+  int64_t last_mocap_ns_ = -1;
+  std::optional<MocapSample> newest_mocap_;
+  MocapSample start_pose_;
+  int64_t moved_ticks_ = 0;
+};
 
 }  // namespace airpath::calibration
 

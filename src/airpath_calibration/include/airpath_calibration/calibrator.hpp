@@ -11,18 +11,17 @@
 
 namespace airpath::calibration {
 
-/// Drives the calibration excitation and estimates the robot (see calibration_core.hpp).
+/// Drives the calibration excitation and estimates the robot (CalibrationRun and estimate() in
+/// calibration_core.hpp).
 ///
-/// Waits up to 'wait_s' for `robot/odometry` (Odometry, sensor) of robot_id and a tracked pose
-/// of rigid_body_id on `mocap/rigid_body` (MocapRigidBody, sensor), then writes the excitation
-/// to `control/cmd_vel` (VelocityCommand, command) at 50 Hz while recording commands, odometry
-/// and the rigid body. Stops the robot (zero command) and the process with exit 1 and one error
-/// line when: nothing arrives in time; odometry or the rigid body is lost for 'stale_s' while
-/// driving; a bumper, cliff or wheel drop fires (`robot/state`, RobotState, state); the wheels
-/// have not turned 1 s after the first motion command; the rigid body leaves the square of side 'room_m' around
-/// its start; or the estimators refuse the recording. On success writes 'result_file' (JSON:
-/// every estimate with its 1 sigma) and calibration.png beside it, then stops the process with
-/// exit 0. `airpath calibrate` runs it with the deploy's robot, mocap and fusion.
+/// Reads `robot/odometry` (Odometry, sensor) of robot_id, `mocap/rigid_body` (MocapRigidBody,
+/// sensor; tracked poses of rigid_body_id) and `robot/state` (RobotState, state: bumper, cliff,
+/// wheel drop); writes `control/cmd_vel` (VelocityCommand, command) at 50 Hz: zero while
+/// waiting, the excitation while driving, zero after. When the run fails the robot gets zero at
+/// once and the process stops with exit 1 and one error line; when it is done, the estimates go
+/// to 'result_file' (JSON, every estimate with its 1 sigma) and calibration.png beside it, and
+/// the process stops with exit 0. `airpath calibrate` runs it with the deploy's robot, mocap and
+/// fusion.
 class Calibrator : public core::Component {
  public:
   struct Config {
@@ -33,7 +32,6 @@ class Calibrator : public core::Component {
     double wait_s = 10.0;
     double stale_s = 0.3;
     double driver_gyro_scale = 1.0;
-    double fusion_mocap_latency_s = 0.0;
 
     template <class A>
     void visit(A& a) {
@@ -44,9 +42,7 @@ class Calibrator : public core::Component {
       a("wait_s", wait_s, "s", "wait this long for odometry and the rigid body before driving");
       a("stale_s", stale_s, "s", "odometry or rigid body lost this long while driving: stop");
       a("driver_gyro_scale", driver_gyro_scale, "",
-        "the driver's gyro_scale while recording (the estimate is absolute)");
-      a("fusion_mocap_latency_s", fusion_mocap_latency_s, "s",
-        "pose fusion's mocap_latency_s while recording (the estimate is absolute)");
+        "the driver's gyro_scale while recording (the gyro estimate is made absolute with it)");
     }
     /// Throws ConfigError naming the first bad parameter.
     void validate() const;
