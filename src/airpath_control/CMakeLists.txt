@@ -10,6 +10,8 @@ find_package(airpath_core REQUIRED)
 find_package(airpath_planning REQUIRED)
 find_package(airpath_kobuki REQUIRED)
 find_package(airpath_mocap REQUIRED)
+find_package(airpath_calibration REQUIRED)
+find_package(airpath_eval REQUIRED)
 find_package(CLI11 REQUIRED)
 set(warnings -Wall -Wextra -Wpedantic -Werror)
 
@@ -23,7 +25,7 @@ target_link_libraries(airpath_control_core PUBLIC airpath_planning::airpath_plan
 target_compile_options(airpath_control_core PRIVATE ${warnings})
 
 # The closed loop on simulated time: follower core -> driver core -> simulated Kobuki -> mocap.
-add_library(airpath_control_sim SHARED src/sim_loop.cpp)
+add_library(airpath_control_sim SHARED src/sim_loop.cpp src/sim_figures.cpp)
 target_link_libraries(airpath_control_sim PUBLIC airpath_control_core
   airpath_mocap::airpath_mocap_core)
 target_compile_options(airpath_control_sim PRIVATE ${warnings})
@@ -37,13 +39,19 @@ add_executable(bench_tracking src/bench_tracking.cpp)
 target_link_libraries(bench_tracking airpath_control_sim CLI11::CLI11)
 target_compile_options(bench_tracking PRIVATE ${warnings})
 
+# Worlds unlike the follower's model: nominal vs calibrated vs online adaptation.
+add_executable(bench_robustness src/bench_robustness.cpp)
+target_link_libraries(bench_robustness airpath_control_sim
+  airpath_calibration::airpath_calibration_sim airpath_eval::airpath_eval_core CLI11::CLI11)
+target_compile_options(bench_robustness PRIVATE ${warnings})
+
 set_target_properties(airpath_control_core airpath_control_sim airpath_control PROPERTIES
   INSTALL_RPATH "$ORIGIN" INSTALL_RPATH_USE_LINK_PATH TRUE)
-set_target_properties(bench_tracking PROPERTIES INSTALL_RPATH "$ORIGIN/../../lib"
+set_target_properties(bench_tracking bench_robustness PROPERTIES INSTALL_RPATH "$ORIGIN/../../lib"
   INSTALL_RPATH_USE_LINK_PATH TRUE)
 
 install(TARGETS airpath_control_core airpath_control_sim airpath_control LIBRARY DESTINATION lib)
-install(TARGETS bench_tracking RUNTIME DESTINATION lib/${PROJECT_NAME})
+install(TARGETS bench_tracking bench_robustness RUNTIME DESTINATION lib/${PROJECT_NAME})
 install(DIRECTORY include/ DESTINATION include)
 install(FILES config/airpath_control.param.yaml DESTINATION share/${PROJECT_NAME}/config)
 
@@ -63,4 +71,7 @@ if(BUILD_TESTING)
   add_test(NAME bench_tracking_smoke COMMAND bench_tracking --quick)
   set_tests_properties(bench_tracking_smoke PROPERTIES LABELS bench TIMEOUT 300
     PASS_REGULAR_EXPRESSION "path +controller +RMS mm +max mm")
+  add_test(NAME bench_robustness_smoke COMMAND bench_robustness --quick --jobs 1)
+  set_tests_properties(bench_robustness_smoke PROPERTIES LABELS bench TIMEOUT 600
+    PASS_REGULAR_EXPRESSION "targets, calibrated \\+ adaptive")
 endif()

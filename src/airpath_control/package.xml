@@ -11,6 +11,8 @@
   <depend>airpath_planning</depend>
   <depend>airpath_kobuki</depend>
   <depend>airpath_mocap</depend>
+  <depend>airpath_calibration</depend>
+  <depend>airpath_eval</depend>
   <depend>libcli11-dev</depend>
   <test_depend>libgtest-dev</test_depend>
   <export>

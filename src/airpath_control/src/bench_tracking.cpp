@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "airpath_control/sim_figures.hpp"
 #include "airpath_control/sim_loop.hpp"
 
 namespace {
@@ -21,63 +22,6 @@ using airpath::control::FollowerSettings;
 using airpath::control::Vec2;
 namespace sim = airpath::control::sim;
 namespace kobuki = airpath::kobuki;
-
-struct Figure {
-  std::string name;
-  std::vector<Vec2> points;
-};
-
-std::vector<Figure> figures() {
-  std::vector<Figure> out;
-  const double pi = std::numbers::pi;
-  {  // the seed's gentle kind: y = 0.25 sin(2 pi x / 3), min radius ~0.9 m
-    Figure f{"gentle", {}};
-    for (int i = 0; i <= 30; ++i) {
-      const double x = 0.1 * i;
-      f.points.push_back({x, 0.25 * std::sin(2.0 * pi * x / 3.0)});
-    }
-    out.push_back(f);
-  }
-  {  // high jerk: y = A sin(2 pi x / 0.8) with A k^2 = 1 / 0.15 m (tightest radius 0.15 m)
-    Figure f{"high_jerk", {}};
-    const double k = 2.0 * pi / 0.8;
-    const double a = 1.0 / (0.15 * k * k);
-    for (int i = 0; i <= 48; ++i) {
-      const double x = 0.05 * i;
-      f.points.push_back({x, a * std::sin(k * x)});
-    }
-    out.push_back(f);
-  }
-  {  // circle, radius 0.5 m, counter-clockwise from the origin heading +x
-    Figure f{"circle", {}};
-    for (int i = 0; i <= 32; ++i) {
-      const double t = 2.0 * pi * i / 32.0 - pi / 2.0;
-      f.points.push_back({0.5 * std::cos(t), 0.5 + 0.5 * std::sin(t)});
-    }
-    out.push_back(f);
-  }
-  {  // figure eight (lemniscate of Gerono), 1.6 m x 0.8 m
-    Figure f{"figure_eight", {}};
-    for (int i = 0; i <= 48; ++i) {
-      const double t = 2.0 * pi * i / 48.0;
-      f.points.push_back({0.8 * std::sin(t), 0.8 * std::sin(t) * std::cos(t)});
-    }
-    out.push_back(f);
-  }
-  {  // S curve: two opposite semicircles of radius 0.3 m
-    Figure f{"s_curve", {}};
-    for (int i = 0; i <= 12; ++i) {
-      const double p = pi - pi * i / 12.0;
-      f.points.push_back({0.3 + 0.3 * std::cos(p), 0.3 * std::sin(p)});
-    }
-    for (int i = 1; i <= 12; ++i) {
-      const double p = pi + pi * i / 12.0;
-      f.points.push_back({0.9 + 0.3 * std::cos(p), 0.3 * std::sin(p)});
-    }
-    out.push_back(f);
-  }
-  return out;
-}
 
 struct Variant {
   std::string label;
@@ -118,7 +62,7 @@ int main(int argc, char** argv) {
                                       {"tracking no-pred", "tracking", false}};
   airpath::planning::TrajectoryLimits limits;
   limits.v_max_m_s = v_max;
-  std::vector<Figure> paths = figures();
+  std::vector<sim::Figure> paths = sim::figures();
   if (quick) {
     paths.resize(2);
   }
@@ -127,7 +71,7 @@ int main(int argc, char** argv) {
               "%d seed(s); poses %s; follower latency_s 0.1 s, %s\n", robot_latency_s, v_max,
               seeds, fusion ? "through the PoseFilter with odometry" : "straight from mocap",
               fixed_latency ? "fixed" : "estimated online");
-  for (const Figure& fig : paths) {
+  for (const sim::Figure& fig : paths) {
     const auto traj = sim::make_trajectory(fig.points, limits);
     double kmax = 0.0;
     for (const auto& q : traj) {
@@ -150,7 +94,7 @@ int main(int argc, char** argv) {
     double time_s = 0.0;
   };
   std::vector<Total> totals(variants.size());
-  for (const Figure& fig : paths) {
+  for (const sim::Figure& fig : paths) {
     const auto traj = sim::make_trajectory(fig.points, limits);
     double seed_rms = 0.0;
     for (size_t vi = 0; vi < variants.size(); ++vi) {

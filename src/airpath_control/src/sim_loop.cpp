@@ -36,10 +36,21 @@ void ClosedLoop::step_ms() {
     const kobuki::SimTruth& t = robot_.truth();
     trace_.push_back({t.x_m, t.y_m});
     trace_t_.push_back(now_s());
+    trace_yaw_.push_back(t.yaw_rad);
     const auto& m = loop_.mocap;
+    Pose2 seen{t.x_m, t.y_m, t.yaw_rad};
+    if (loop_.fusion) {
+      // The rigid body: base_link = body + R(yaw_body) (bx, by), yaw_base = yaw_body + byaw.
+      const double yaw_body = t.yaw_rad - m.body_to_base_yaw_rad;
+      seen = {t.x_m - (std::cos(yaw_body) * m.body_to_base_x_m -
+                       std::sin(yaw_body) * m.body_to_base_y_m),
+              t.y_m - (std::sin(yaw_body) * m.body_to_base_x_m +
+                       std::cos(yaw_body) * m.body_to_base_y_m),
+              yaw_body};
+    }
     Pending p{now + std::llround(m.latency_s * 1e3) * kMs, now,
-              {t.x_m + m.noise_m * normal_(rng_), t.y_m + m.noise_m * normal_(rng_),
-               wrap_angle(t.yaw_rad + m.heading_noise_rad * normal_(rng_))},
+              {seen.x_m + m.noise_m * normal_(rng_), seen.y_m + m.noise_m * normal_(rng_),
+               wrap_angle(seen.yaw_rad + m.heading_noise_rad * normal_(rng_))},
               std::nullopt};
     if (target_) {
       if (auto q = target_(now_s())) {
@@ -165,9 +176,13 @@ PathRun run_path(const FollowerSettings& follower, LoopSettings loop,
   for (size_t i = 0; i < trajectory.size(); ++i) {
     curve[i] = {trajectory[i].x_m, trajectory[i].y_m};
   }
-  const std::vector<Vec2> actual(cl.trace().begin() + static_cast<std::ptrdiff_t>(first_sample),
-                                 cl.trace().end());
-  run.deviation = planning::deviation(curve, actual);
+  const auto from = static_cast<std::ptrdiff_t>(first_sample);
+  run.trace.assign(cl.trace().begin() + from, cl.trace().end());
+  run.trace_yaw_rad.assign(cl.trace_yaw().begin() + from, cl.trace_yaw().end());
+  for (auto it = cl.trace_t().begin() + from; it != cl.trace_t().end(); ++it) {
+    run.trace_t_s.push_back(*it - t0);
+  }
+  run.deviation = planning::deviation(curve, run.trace);
   run.goal_error_m = std::hypot(cl.truth().x_m - trajectory.back().x_m,
                                 cl.truth().y_m - trajectory.back().y_m);
   return run;

@@ -26,6 +26,12 @@ struct MocapModel {
   double noise_m = 0.0002;            ///< 1 sigma per axis (0.2 mm)
   double heading_noise_rad = 0.0005;  ///< 1 sigma
   double latency_s = 0.004;           ///< exposure to delivery
+  /// The true pose of base_link in the rigid body's frame (the meaning of pose fusion's
+  /// body_to_base_*): with LoopSettings.fusion the PoseFilter gets the rigid body, which it must
+  /// be configured (calibrated) to turn back into base_link; without fusion these are unused.
+  double body_to_base_x_m = 0.0;
+  double body_to_base_y_m = 0.0;
+  double body_to_base_yaw_rad = 0.0;
 };
 
 /// The closed loop's world: the simulated Kobuki (its documented defaults: 0.1 s dead time,
@@ -86,6 +92,8 @@ class ClosedLoop {
   const std::vector<Vec2>& trace() const noexcept { return trace_; }
   /// Times of trace(), s.
   const std::vector<double>& trace_t() const noexcept { return trace_t_; }
+  /// Ground truth heading at the times of trace(), rad.
+  const std::vector<double>& trace_yaw() const noexcept { return trace_yaw_; }
 
  private:
   void step_ms();
@@ -114,6 +122,7 @@ class ClosedLoop {
   std::vector<TickRecord> ticks_;
   std::vector<Vec2> trace_;
   std::vector<double> trace_t_;
+  std::vector<double> trace_yaw_;
 };
 
 /// A floor trajectory through 'points' (`map`, m): the planner's natural cubic spline with
@@ -133,6 +142,11 @@ struct PathRun {
   std::string reason;
   std::vector<TickRecord> ticks;  ///< the commands sent while following
   double planned_duration_s = 0.0;
+  /// Ground truth at the mocap samples from the trajectory's start to rest: time from the
+  /// start (s), position and heading (`map`).
+  std::vector<double> trace_t_s;
+  std::vector<Vec2> trace;
+  std::vector<double> trace_yaw_rad;
 };
 
 /// Follows 'trajectory' from rest at its first sample with 'follower' in a ClosedLoop built from
