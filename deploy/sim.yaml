@@ -4,7 +4,9 @@
 #   sim_kobuki -> sim/ground_truth -> sim_motive -UDP, real NatNet-> natnet_client -> pose_fusion
 #   evaluator: plan/trajectory + sim/ground_truth + control/status -> run folder
 #
-#   airpath run deploy/sim.yaml                                   # built-in figure, ends by itself
+#   airpath calibrate deploy/sim.yaml --out /tmp/robot.yaml       # measure the simulated robot
+#   airpath run deploy/sim.yaml --params-file /tmp/robot.yaml     # built-in figure, ends by itself
+#   airpath run deploy/sim.yaml --params-file deploy/world_nominal.yaml   # the nominal world
 #   airpath run deploy/sim.yaml --record /tmp/run1                # the run folder to write
 #   airpath run deploy/sim.yaml --set camera.path_file=trail.csv  # replay a recorded gesture (x,y px)
 #   airpath run deploy/sim.yaml --set path_follower.controller=seed_arc
@@ -20,13 +22,22 @@ processes:
     threads: 3
     components:
       # The simulated world first, so it is stopped last: the driver's final zero still reaches it.
+      # A robot as a lab meets it, which the driver, fusion and follower are not told (calibrate
+      # it: tools/demo does; `--params-file deploy/world_nominal.yaml` gives the nominal world):
+      # 0.2 s from command to wheels (a real Kobuki, firmware 1.2.0: yujinrobot/kobuki#389) with
+      # jitter, slower wheels, uneven wheel travel and slip, a track 2.5 mm wider than the
+      # nominal 230 mm, a gyro reading 0.4 % high, and the rigid body's pivot at its markers'
+      # centroid, 2 cm off the axle and turned 1.5 deg (Motive puts it there).
       sim_kobuki:
         type: airpath_kobuki::SimKobuki
-        params: {pty_link: /tmp/airpath/sim_kobuki}
+        params: {pty_link: /tmp/airpath/sim_kobuki, latency_s: 0.2, latency_jitter_s: 0.01,
+                 wheel_lag_s: 0.06, left_wheel_scale: 1.004, right_wheel_scale: 0.995,
+                 wheel_base_m: 0.2325, slip_fraction: 0.005, gyro_scale: 1.004}
       sim_motive:
         type: airpath_mocap::SimMotive
         params: {natnet_version: "4.1", rate_hz: 120, local_address: 127.0.0.1, data_port: 1611,
-                 command_port: 1610, transport: unicast}
+                 command_port: 1610, transport: unicast, body_to_base_x_m: -0.017,
+                 body_to_base_y_m: 0.011, body_to_base_yaw_rad: 0.026}
       camera:
         type: airpath_vision::Camera
         params: {source: synthetic, figure: s_curve, path_duration_s: 4.0, pause_s: 1.0}

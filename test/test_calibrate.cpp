@@ -1,6 +1,7 @@
 // Copyright 2026 airpath developers. Apache-2.0.
-// `airpath calibrate` end to end on the simulated world of deploy/sim.yaml, changed by --set to a
-// robot the software is not told about; then a run with the params file it wrote.
+// `airpath calibrate` end to end on the simulated world of deploy/sim.yaml, made nominal by
+// deploy/world_nominal.yaml and then changed by --set to a robot of known values the software is
+// not told about; then a run with the params file it wrote.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -31,6 +32,7 @@ class Calibrate : public SystemTest {
  protected:
   cli::CommandResult calibrate(std::vector<std::string> extra, double timeout_s = 240.0) {
     std::vector<std::string> args = {"--domain", domain(), "calibrate", AIRPATH_DEPLOY_DIR "/sim.yaml",
+                                     "--params-file", AIRPATH_DEPLOY_DIR "/world_nominal.yaml",
                                      "--out", (dir_ / "robot.yaml").string()};
     args.insert(args.end(), extra.begin(), extra.end());
     return run(args, timeout_s);
@@ -63,6 +65,7 @@ TEST_F(Calibrate, estimates_a_robot_it_is_not_told_and_the_run_uses_them) {
 
   // The params file drives the same world: within the demo's bound of the planned curve.
   std::vector<std::string> args = {"--domain", domain(), "run", AIRPATH_DEPLOY_DIR "/sim.yaml",
+                                   "--params-file", AIRPATH_DEPLOY_DIR "/world_nominal.yaml",
                                    "--params-file", (dir_ / "robot.yaml").string(),
                                    "--record", (dir_ / "run").string()};
   args.insert(args.end(), kWorld.begin(), kWorld.end());

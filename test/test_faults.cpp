@@ -104,7 +104,8 @@ TEST_F(SystemTest, mocap_out_for_half_a_second_mid_path_the_robot_stays_within_1
   // odometry. No random tracking losses, so the dropout is the only gap.
   const auto run_dir = dir_ / "dropout";
   const CommandResult r =
-    run({"--domain", domain(), "run", std::string(AIRPATH_DEPLOY_DIR) + "/sim.yaml", "--set",
+    run({"--domain", domain(), "run", std::string(AIRPATH_DEPLOY_DIR) + "/sim.yaml",
+         "--params-file", std::string(AIRPATH_DEPLOY_DIR) + "/world_nominal.yaml", "--set",
          "sim_motive.dropout_s=0.5", "--set", "sim_motive.dropout_start_s=3.5", "--set",
          "sim_motive.dropout_from=motion", "--set",
          "sim_motive.tracking_loss_rate_hz=0", "--record", run_dir.string(), "--duration", "150"},
@@ -126,7 +127,8 @@ TEST_F(SystemTest, mocap_out_for_two_seconds_the_robot_stops_in_a_controlled_way
   // finishes the path.
   const auto run_dir = dir_ / "outage";
   const CommandResult r =
-    run({"--domain", domain(), "run", std::string(AIRPATH_DEPLOY_DIR) + "/sim.yaml", "--set",
+    run({"--domain", domain(), "run", std::string(AIRPATH_DEPLOY_DIR) + "/sim.yaml",
+         "--params-file", std::string(AIRPATH_DEPLOY_DIR) + "/world_nominal.yaml", "--set",
          "sim_motive.dropout_s=2", "--set", "sim_motive.dropout_start_s=3.5", "--set",
          "sim_motive.dropout_from=motion", "--set",
          "sim_motive.tracking_loss_rate_hz=0", "--record", run_dir.string(), "--duration", "150"},
@@ -154,7 +156,8 @@ TEST_F(SystemTest, serial_unplugged_mid_path_the_driver_reconnects_within_2_s) {
   // 1 s later (the USB cable pulled and plugged back): the driver must find it again by itself.
   const auto run_dir = dir_ / "unplug";
   const CommandResult r =
-    run({"--domain", domain(), "run", std::string(AIRPATH_DEPLOY_DIR) + "/sim.yaml", "--set",
+    run({"--domain", domain(), "run", std::string(AIRPATH_DEPLOY_DIR) + "/sim.yaml",
+         "--params-file", std::string(AIRPATH_DEPLOY_DIR) + "/world_nominal.yaml", "--set",
          "sim_kobuki.unplug_at_s=3.5", "--set", "sim_kobuki.unplug_from=motion", "--set",
          "sim_kobuki.unplug_for_s=1", "--record",
          run_dir.string(), "--duration", "150"},

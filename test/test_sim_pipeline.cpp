@@ -56,7 +56,8 @@ void expect_finished_run(const CommandResult& r, const std::filesystem::path& ru
 TEST_F(SystemTest, sim_deploy_drives_the_drawn_figure_and_writes_the_run_folder) {
   const auto run_dir = dir_ / "run";
   const CommandResult r =
-    run({"--domain", domain(), "run", deploy("sim.yaml"), "--record", run_dir.string(),
+    run({"--domain", domain(), "run", deploy("sim.yaml"), "--params-file", deploy("world_nominal.yaml"),
+         "--record", run_dir.string(),
          "--duration", "150"},
         kRunTimeout);
   expect_finished_run(r, run_dir);
@@ -73,7 +74,8 @@ TEST_F(SystemTest, a_gesture_from_a_points_csv_is_rendered_and_replayed) {
   const std::string trail = write("trail.csv", csv);
   const auto run_dir = dir_ / "replay";
   const CommandResult r =
-    run({"--domain", domain(), "run", deploy("sim.yaml"), "--set", "camera.path_file=" + trail,
+    run({"--domain", domain(), "run", deploy("sim.yaml"), "--params-file", deploy("world_nominal.yaml"),
+         "--set", "camera.path_file=" + trail,
          "--record", run_dir.string(), "--duration", "150"},
         kRunTimeout);
   expect_finished_run(r, run_dir);
