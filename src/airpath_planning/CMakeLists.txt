@@ -13,7 +13,7 @@ set(warnings -Wall -Wextra -Wpedantic -Werror)
 # The algorithms (no DDS), used by the component, the CLI, the benchmark and the tests.
 add_library(airpath_planning_core SHARED src/spline_core.cpp src/arc_length_core.cpp
   src/floor_mapping_core.cpp src/trajectory_core.cpp src/planner_core.cpp src/point_csv.cpp
-  src/deviation_core.cpp)
+  src/deviation_core.cpp src/stroke_conditioning_core.cpp)
 target_include_directories(airpath_planning_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_compile_options(airpath_planning_core PRIVATE ${warnings})
@@ -56,7 +56,7 @@ if(BUILD_TESTING)
   find_package(GTest REQUIRED)
   include(GoogleTest)
   foreach(unit deviation spline arc_length floor_mapping trajectory planner_core point_csv spline_cli
-          load_planner)
+          load_planner stroke_conditioning)
     add_executable(test_${unit} test/test_${unit}.cpp)
     target_link_libraries(test_${unit} airpath_planning GTest::gtest_main)
     target_compile_options(test_${unit} PRIVATE ${warnings})
@@ -69,3 +69,23 @@ if(BUILD_TESTING)
   set_tests_properties(bench_spline_smoke PROPERTIES LABELS bench
     PASS_REGULAR_EXPRESSION "fit ns/pt.*scaling exponent \\(log-log least squares of the times")
 endif()
+
+# stroke corpus: air-drawn test strokes (stroke_corpus.hpp) in the core library; make_strokes
+# writes them as the CSVs committed under strokes/ (installed to share/airpath_planning/strokes),
+# and test_stroke_corpus checks the two agree byte for byte.
+target_sources(airpath_planning_core PRIVATE src/stroke_corpus.cpp)
+add_executable(make_strokes src/make_strokes.cpp)
+target_link_libraries(make_strokes airpath_planning_core CLI11::CLI11)
+target_compile_options(make_strokes PRIVATE ${warnings})
+set_target_properties(make_strokes PROPERTIES INSTALL_RPATH "$ORIGIN/../../lib")
+install(TARGETS make_strokes RUNTIME DESTINATION lib/${PROJECT_NAME})
+install(DIRECTORY strokes/ DESTINATION share/${PROJECT_NAME}/strokes)
+if(BUILD_TESTING)
+  add_executable(test_stroke_corpus test/test_stroke_corpus.cpp)
+  target_link_libraries(test_stroke_corpus airpath_planning_core GTest::gtest_main)
+  target_compile_options(test_stroke_corpus PRIVATE ${warnings})
+  target_compile_definitions(test_stroke_corpus PRIVATE
+    MAKE_STROKES_EXE="$<TARGET_FILE:make_strokes>" AIRPATH_STROKES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/strokes")
+  add_test(NAME test_stroke_corpus COMMAND test_stroke_corpus)
+endif()
+# end of stroke corpus

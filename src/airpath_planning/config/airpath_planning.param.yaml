@@ -10,6 +10,15 @@ anchor: robot                 # robot: start at robot/pose, drawing's up = robot
 fixed_x_m: 0.0
 fixed_y_m: 0.0
 fixed_yaw_rad: 0.0
+conditioning: true            # remove hooks, split at corners (stop, turn in place), smooth tremor (issue 22)
+corner_angle_rad: 1.0471975511965976  # a corner turns > 60 deg between the chords over corner_window_m
+corner_window_m: 0.025        # ... measured over 2.5 cm of the drawn path; corners at least this far apart
+min_segment_m: 0.01           # a corner needs this much drawn path on either side
+hook_angle_rad: 2.0943951023931953    # a reversal > 120 deg within hook_length_m of an end is a hook: removed
+hook_length_m: 0.04           # 0: no hook removal
+smoothing_window_m: 0.015     # half-width of the local quadratic fit against tremor (0: none)
+smoothing_max_m: 0.002        # the smoothing moves a drawn point at most this far (fidelity target 2 mm RMS)
+knot_spacing_m: 0.008         # the smoothed points the spline passes through are this far apart (0: all)
 pose_max_age_s: 0.5
 rest_v_m_s: 0.005             # anchor robot: a pose faster than this moves (the follower brakes for a new gesture): hold the stroke
 rest_w_rad_s: 0.02            # ... or turning faster than this (odometry's gyro noise: 0.05 deg/s)
@@ -22,4 +31,7 @@ w_max_rad_s: 3.141592653589793
 a_lat_max_m_s2: 0.5
 a_accel_m_s2: 0.5
 a_decel_m_s2: 0.6
-curvature_margin: 0.8
+curvature_margin: 0.8         # share of w_max and alpha_max the path may use
+wheel_max_m_s: 0.7            # each wheel: |v| + wheel_base_m |w| / 2 (kobuki.md section 4)
+wheel_base_m: 0.230
+alpha_max_rad_s2: 3.5         # kobuki_core AccelerationLimiter +3.5 / -4.2 rad/s^2: the smaller

@@ -20,10 +20,13 @@ PlannerSettings Planner::Config::settings() const {
     s.mapping.mirror = mirror;
     s.mapping.anchor = parse_anchor(anchor);
     s.mapping.fixed_pose = {fixed_x_m, fixed_y_m, fixed_yaw_rad};
+    s.conditioning = {conditioning,    corner_angle_rad,   corner_window_m,
+                      min_segment_m,   hook_angle_rad,     hook_length_m,
+                      smoothing_window_m, smoothing_max_m, knot_spacing_m};
     s.spacing_m = spacing_m;
     s.arc_length_subdivisions = arc_length_subdivisions;
-    s.limits = {v_max_m_s, w_max_rad_s, a_lat_max_m_s2, a_accel_m_s2, a_decel_m_s2,
-                curvature_margin};
+    s.limits = {v_max_m_s,        w_max_rad_s,   a_lat_max_m_s2, a_accel_m_s2, a_decel_m_s2,
+                curvature_margin, wheel_max_m_s, wheel_base_m,   alpha_max_rad_s2};
     s.validate();
     return s;
   } catch (const std::invalid_argument& e) {
@@ -189,11 +192,13 @@ void Planner::plan(const HeldStroke& stroke, const std::optional<AnchorPose>& an
     std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started).count();
   publish(stroke.stroke_id, plan,
           anchor && !anchor->frame_id.empty() ? anchor->frame_id : "map");
-  ctx_->log().info("stroke {} -> trajectory {}: {} points ({} used), path {:.3f} m, {:.2f} s, "
-                   "{} samples, max |kappa| {:.2f} 1/m, planned in {:.2f} ms",
+  ctx_->log().info("stroke {} -> trajectory {}: {} points ({} used, {} in hooks), path {:.3f} m, "
+                   "{:.2f} s, {} samples, {} corners, max |kappa| {:.2f} 1/m, fidelity rms "
+                   "{:.2f} mm max {:.2f} mm, planned in {:.2f} ms",
                    stroke.stroke_id, trajectory_id_, plan.input_points, plan.floor_points.size(),
-                   plan.length_m, plan.duration_s, plan.trajectory.size(),
-                   plan.max_abs_kappa_1_m, planning_ms);
+                   plan.hook_points, plan.length_m, plan.duration_s, plan.trajectory.size(),
+                   plan.corners.size(), plan.max_abs_kappa_1_m, plan.fidelity_rms_mm,
+                   plan.fidelity_max_mm, planning_ms);
 }
 
 void Planner::publish(uint32_t stroke_id, const Plan& plan, const std::string& frame_id) {
@@ -201,6 +206,11 @@ void Planner::publish(uint32_t stroke_id, const Plan& plan, const std::string& f
   const int64_t now_ns = ctx_->clock().now_ns();
   std::vector<msg::TrajectoryPoint> points(plan.trajectory.size());
   std::vector<msg::PathPoint> path_points(plan.trajectory.size());
+  std::vector<msg::TrajectoryCorner> corners(plan.corners.size());
+  for (size_t i = 0; i < plan.corners.size(); ++i) {
+    const TrajectoryCorner& c = plan.corners[i];
+    corners[i] = {static_cast<uint32_t>(c.index), c.turn_rad, c.turn_s};
+  }
   for (size_t i = 0; i < plan.trajectory.size(); ++i) {
     const TrajectorySample& q = plan.trajectory[i];
     points[i] = {q.s_m, q.t_s, q.x_m, q.y_m, q.yaw_rad, q.kappa_1_m, q.v_m_s, q.a_m_s2};
@@ -216,6 +226,11 @@ void Planner::publish(uint32_t stroke_id, const Plan& plan, const std::string& f
   t.points._buffer = points.data();
   t.points._length = t.points._maximum = static_cast<uint32_t>(points.size());
   t.points._release = false;
+  t.corners._buffer = corners.data();
+  t.corners._length = t.corners._maximum = static_cast<uint32_t>(corners.size());
+  t.corners._release = false;
+  t.fidelity_rms_mm = plan.fidelity_rms_mm;
+  t.fidelity_max_mm = plan.fidelity_max_mm;
   msg::Path p{};
   p.header = t.header;
   p.path_id = trajectory_id_;

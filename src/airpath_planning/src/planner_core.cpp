@@ -3,11 +3,22 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <stdexcept>
 #include <string>
 #include <utility>
 
+#include "airpath_planning/deviation_core.hpp"
+
 namespace airpath::planning {
+namespace {
+
+double wrap_angle(double a) {
+  a = std::remainder(a, 2.0 * std::numbers::pi);
+  return a <= -std::numbers::pi ? a + 2.0 * std::numbers::pi : a;
+}
+
+}  // namespace
 
 void PlannerSettings::validate() const {
   if (!(std::isfinite(min_point_spacing_px) && min_point_spacing_px >= 0.0)) {
@@ -20,6 +31,7 @@ void PlannerSettings::validate() const {
     throw std::invalid_argument("arc_length_subdivisions must be at least 1");
   }
   mapping.validate();
+  conditioning.validate();
   limits.validate();
 }
 
@@ -55,17 +67,42 @@ Plan PlannerCore::plan(std::span<const Vec2> image_px, const std::optional<Pose2
   }
   Plan plan;
   plan.input_points = image_px.size();
-  const std::vector<Vec2> floor = map_to_floor(kept, settings_.mapping, robot);
-  const ArcLengthTable table(CubicBSpline::interpolate(floor, settings_.parametrisation),
-                             settings_.arc_length_subdivisions);
-  const std::vector<PathSample> path = resample_by_arc_length(table, settings_.spacing_m);
-  plan.trajectory = time_parametrise(path, settings_.limits);
-  plan.floor_points = table.spline().data_points();
-  plan.length_m = table.length();
-  plan.duration_s = plan.trajectory.back().t_s;
-  for (const PathSample& p : path) {
-    plan.max_abs_kappa_1_m = std::max(plan.max_abs_kappa_1_m, std::abs(p.kappa_1_m));
+  plan.floor_points = map_to_floor(kept, settings_.mapping, robot);
+  const ConditionedStroke stroke = condition_stroke(plan.floor_points, settings_.conditioning);
+  plan.hook_points = stroke.hook_points_start + stroke.hook_points_end;
+  for (const std::vector<Vec2>& segment : stroke.segments) {
+    const ArcLengthTable table(CubicBSpline::interpolate(segment, settings_.parametrisation),
+                               settings_.arc_length_subdivisions);
+    const std::vector<PathSample> path = resample_by_arc_length(table, settings_.spacing_m);
+    std::vector<TrajectorySample> timed = time_parametrise(path, settings_.limits);
+    if (plan.trajectory.empty()) {
+      plan.trajectory = std::move(timed);
+    } else {
+      // A corner: at rest, turn in place from the incoming to the outgoing heading.
+      const TrajectorySample corner = plan.trajectory.back();
+      const double turn = wrap_angle(timed.front().yaw_rad - corner.yaw_rad);
+      const double turn_s = turn_in_place_s(turn, settings_.limits);
+      plan.corners.push_back({plan.trajectory.size() - 1, turn, turn_s});
+      for (TrajectorySample& q : timed) {
+        q.s_m += corner.s_m;
+        q.t_s += corner.t_s + turn_s;
+      }
+      timed.front().x_m = corner.x_m;  // the same point (both splines end there), bit for bit
+      timed.front().y_m = corner.y_m;
+      plan.trajectory.insert(plan.trajectory.end(), timed.begin(), timed.end());
+    }
+    plan.length_m += table.length();
   }
+  plan.duration_s = plan.trajectory.back().t_s;
+  std::vector<Vec2> curve(plan.trajectory.size());
+  for (size_t i = 0; i < curve.size(); ++i) {
+    const TrajectorySample& q = plan.trajectory[i];
+    curve[i] = {q.x_m, q.y_m};
+    plan.max_abs_kappa_1_m = std::max(plan.max_abs_kappa_1_m, std::abs(q.kappa_1_m));
+  }
+  const Deviation fidelity = deviation(curve, stroke.drawn);
+  plan.fidelity_rms_mm = 1e3 * fidelity.rms_m;
+  plan.fidelity_max_mm = 1e3 * fidelity.max_m;
   return plan;
 }
 

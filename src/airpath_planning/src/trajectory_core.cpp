@@ -17,6 +17,31 @@ void require_positive(double value, const char* name) {
   }
 }
 
+// dkappa/ds at 'u' (1/m^2): C''' is constant on a knot span, the difference of C'' across it.
+double curvature_rate(const CubicBSpline& spline, double u) {
+  const SplineSample c = spline.evaluate(u);
+  const double speed2 = c.first.x * c.first.x + c.first.y * c.first.y;
+  if (!(speed2 > 0.0)) {
+    return 0.0;  // a stationary parameter: curvature() is 0 there as well
+  }
+  const size_t k = spline.span(u);
+  const double a = spline.knots()[k];
+  const double b = spline.knots()[k + 1];
+  const Vec2 third = (1.0 / (b - a)) * (spline.evaluate_in_span(k, b).second -
+                                        spline.evaluate_in_span(k, a).second);
+  const double speed = std::sqrt(speed2);
+  const double dkappa_du = (cross(c.first, third) * speed2 -
+                            3.0 * cross(c.first, c.second) *
+                              (c.first.x * c.second.x + c.first.y * c.second.y)) /
+                           (speed2 * speed2 * speed);
+  return dkappa_du / speed;
+}
+
+// Share of the angular acceleration the profile gives each of its two terms.
+double alpha_share(const TrajectoryLimits& l) {
+  return 0.5 * l.curvature_margin * l.alpha_max_rad_s2;
+}
+
 }  // namespace
 
 void TrajectoryLimits::validate() const {
@@ -25,6 +50,9 @@ void TrajectoryLimits::validate() const {
   require_positive(a_lat_max_m_s2, "a_lat_max_m_s2");
   require_positive(a_accel_m_s2, "a_accel_m_s2");
   require_positive(a_decel_m_s2, "a_decel_m_s2");
+  require_positive(wheel_max_m_s, "wheel_max_m_s");
+  require_positive(wheel_base_m, "wheel_base_m");
+  require_positive(alpha_max_rad_s2, "alpha_max_rad_s2");
   if (!(curvature_margin > 0.0 && curvature_margin <= 1.0)) {
     throw std::invalid_argument("curvature_margin must be in (0, 1], got " +
                                 std::to_string(curvature_margin));
@@ -55,6 +83,26 @@ std::vector<PathSample> resample_by_arc_length(const ArcLengthTable& table, doub
     p.yaw_rad = std::atan2(c.first.y, c.first.x);
     p.kappa_1_m = curvature(c);
   }
+  // Bounds over each step: for kappa (continuous) the largest of kBoundSubsteps + 1
+  // evaluations plus the largest change between two of them (what a denser grid could still
+  // find); for dkappa/ds the largest (it jumps at the knots, where C''' does: a jump is no
+  // larger value in between).
+  for (size_t i = 0; i < steps; ++i) {
+    double k_max = 0.0, k_jump = 0.0, dk_max = 0.0, k_prev = 0.0;
+    for (int j = 0; j <= kBoundSubsteps; ++j) {
+      const double u = out[i].u + (out[i + 1].u - out[i].u) * j / kBoundSubsteps;
+      const double k = spline.curvature(u);
+      const double dk = curvature_rate(spline, u);
+      if (j > 0) {
+        k_jump = std::max(k_jump, std::abs(k - k_prev));
+      }
+      k_max = std::max(k_max, std::abs(k));
+      dk_max = std::max(dk_max, std::abs(dk));
+      k_prev = k;
+    }
+    out[i].kappa_bound_1_m = k_max + k_jump;
+    out[i].dkappa_bound_1_m2 = dk_max;
+  }
   return out;
 }
 
@@ -67,6 +115,29 @@ double speed_limit(double kappa_1_m, const TrajectoryLimits& limits) {
                    std::sqrt(limits.a_lat_max_m_s2 / k)});
 }
 
+double profile_speed_limit(double kappa_1_m, double dkappa_1_m2,
+                           const TrajectoryLimits& limits) {
+  const double k = std::abs(kappa_1_m);
+  const double dk = std::abs(dkappa_1_m2);
+  double v = std::min(speed_limit(k, limits),
+                      limits.wheel_max_m_s / (1.0 + 0.5 * limits.wheel_base_m * k));
+  if (dk > 0.0) {
+    v = std::min(v, std::sqrt(alpha_share(limits) / dk));
+  }
+  return v;
+}
+
+double turn_in_place_s(double turn_rad, const TrajectoryLimits& limits) {
+  const double angle = std::abs(turn_rad);
+  const double w = std::min(limits.curvature_margin * limits.w_max_rad_s,
+                            limits.wheel_max_m_s / (0.5 * limits.wheel_base_m));
+  const double alpha = limits.curvature_margin * limits.alpha_max_rad_s2;
+  if (angle <= w * w / alpha) {
+    return 2.0 * std::sqrt(angle / alpha);  // never reaches w: accelerate, then brake
+  }
+  return angle / w + w / alpha;
+}
+
 std::vector<TrajectorySample> time_parametrise(std::span<const PathSample> path,
                                                const TrajectoryLimits& limits) {
   if (path.size() < 2) {
@@ -74,19 +145,33 @@ std::vector<TrajectorySample> time_parametrise(std::span<const PathSample> path,
                                 std::to_string(path.size()));
   }
   const size_t last = path.size() - 1;
+  // Curvature bound of step i (sample i to i + 1) and the acceleration cap it sets.
+  auto kappa_of_step = [&](size_t i) {
+    return std::max({std::abs(path[i].kappa_1_m), std::abs(path[i + 1].kappa_1_m),
+                     path[i].kappa_bound_1_m});
+  };
+  auto accel_cap = [&](size_t i, double a) {
+    const double k = kappa_of_step(i);
+    return k > 0.0 ? std::min(a, alpha_share(limits) / k) : a;
+  };
   std::vector<double> v(path.size());
   for (size_t i = 1; i < last; ++i) {
-    v[i] = speed_limit(path[i].kappa_1_m, limits);
+    v[i] = profile_speed_limit(std::max(kappa_of_step(i - 1), kappa_of_step(i)),
+                               std::max(path[i - 1].dkappa_bound_1_m2,
+                                        path[i].dkappa_bound_1_m2),
+                               limits);
   }
   v[0] = 0.0;
   v[last] = 0.0;
   for (size_t i = 1; i <= last; ++i) {
     const double ds = path[i].s_m - path[i - 1].s_m;
-    v[i] = std::min(v[i], std::sqrt(v[i - 1] * v[i - 1] + 2.0 * limits.a_accel_m_s2 * ds));
+    v[i] = std::min(v[i], std::sqrt(v[i - 1] * v[i - 1] +
+                                    2.0 * accel_cap(i - 1, limits.a_accel_m_s2) * ds));
   }
   for (size_t i = last; i-- > 0;) {
     const double ds = path[i + 1].s_m - path[i].s_m;
-    v[i] = std::min(v[i], std::sqrt(v[i + 1] * v[i + 1] + 2.0 * limits.a_decel_m_s2 * ds));
+    v[i] = std::min(v[i], std::sqrt(v[i + 1] * v[i + 1] +
+                                    2.0 * accel_cap(i, limits.a_decel_m_s2) * ds));
   }
 
   std::vector<TrajectorySample> out(path.size());
@@ -109,8 +194,8 @@ std::vector<TrajectorySample> time_parametrise(std::span<const PathSample> path,
         t += 2.0 * ds / v_sum;
       } else {
         // Rest to rest within one segment (a two-sample path): accelerate, then brake.
-        const double a = limits.a_accel_m_s2;
-        const double d = limits.a_decel_m_s2;
+        const double a = accel_cap(i, limits.a_accel_m_s2);
+        const double d = accel_cap(i, limits.a_decel_m_s2);
         const double v_peak = std::sqrt(2.0 * ds * a * d / (a + d));
         t += v_peak / a + v_peak / d;
       }

@@ -80,7 +80,7 @@ TEST(LoadPlanner, index_loads_the_type_and_describes_its_parameters) {
   EXPECT_EQ(f.type, kType);
   EXPECT_NO_THROW(f.validate(YAML::Node()));
   const auto params = f.describe();
-  ASSERT_EQ(params.size(), 23u);
+  ASSERT_EQ(params.size(), 35u);  // 23 + 9 of stroke conditioning + 3 limits (issue 22)
   EXPECT_EQ(params[0].name, "parametrisation");
   EXPECT_EQ(params[0].default_value, "chord");
   const auto v = std::find_if(params.begin(), params.end(),

@@ -168,3 +168,63 @@ TEST(Trajectory, rejects_bad_limits_and_spacing) {
   const std::vector<PathSample> one(1);
   EXPECT_THROW((void)airpath::planning::time_parametrise(one, l), std::invalid_argument);
 }
+
+// The limits hold between the samples too: the spline re-evaluated 40 times per step, v from
+// the profile's constant acceleration (v^2 linear in s), dkappa/ds by finite differences.
+TEST(Trajectory, limits_hold_on_a_dense_reevaluation_of_the_spline) {
+  const TrajectoryLimits l;
+  constexpr int kDense = 40;
+  for (const auto& [name, points] :
+       {std::pair{"circle", circle(0.1, 30)}, std::pair{"zigzag", zigzag()},
+        std::pair{"s_curve", s_curve()}}) {
+    const ArcLengthTable t = table_through(points);
+    const auto q = airpath::planning::time_parametrise(
+      airpath::planning::resample_by_arc_length(t, 0.005), l);
+    double worst = 0.0;  // the largest share of any limit used
+    for (size_t i = 0; i + 1 < q.size(); ++i) {
+      const double ds = q[i + 1].s_m - q[i].s_m;
+      const double a = q[i].a_m_s2;
+      double kappa_prev = 0.0;
+      for (int j = 0; j <= kDense; ++j) {
+        const double s = q[i].s_m + ds * j / kDense;
+        const double kappa = t.spline().curvature(t.parameter_at(s));
+        const double v = std::sqrt(std::max(0.0, q[i].v_m_s * q[i].v_m_s + 2 * a * (s - q[i].s_m)));
+        const double w = v * std::abs(kappa);
+        ASSERT_LE(v + 0.5 * l.wheel_base_m * w, l.wheel_max_m_s * (1 + 1e-3)) << name << " " << s;
+        ASSERT_LE(w, l.curvature_margin * l.w_max_rad_s * (1 + 1e-3)) << name << " " << s;
+        ASSERT_LE(v * w, l.a_lat_max_m_s2 * (1 + 1e-3)) << name << " " << s;
+        worst = std::max({worst, (v + 0.5 * l.wheel_base_m * w) / l.wheel_max_m_s,
+                          w / (l.curvature_margin * l.w_max_rad_s), v * w / l.a_lat_max_m_s2});
+        if (j > 0) {
+          // dw/dt = a kappa + v^2 dkappa/ds
+          const double dw_dt = a * kappa + v * v * (kappa - kappa_prev) / (ds / kDense);
+          ASSERT_LE(std::abs(dw_dt), l.alpha_max_rad_s2) << name << " " << s;
+          worst = std::max(worst, std::abs(dw_dt) / (l.curvature_margin * l.alpha_max_rad_s2));
+        }
+        kappa_prev = kappa;
+      }
+    }
+    // Not slow for nothing: some limit binds somewhere on each path (the angular
+    // acceleration's two terms get half of it each, so a path bound by one uses >= half).
+    EXPECT_GT(worst, 0.5) << name;
+  }
+}
+
+TEST(Trajectory, profile_speed_limit_adds_the_wheels_and_the_angular_acceleration) {
+  const TrajectoryLimits l;  // wheels 0.7 m/s, b = 0.23 m, alpha 3.5 rad/s^2, margin 0.8
+  // kappa = 1: the wheels, 0.7 / (1 + 0.115) = 0.6278, below speed_limit()'s 0.7.
+  EXPECT_DOUBLE_EQ(airpath::planning::profile_speed_limit(1.0, 0.0, l), 0.7 / 1.115);
+  // dkappa/ds = 10 1/m^2: v^2 10 <= 0.8 3.5 / 2 -> v = sqrt(0.14) = 0.374.
+  EXPECT_DOUBLE_EQ(airpath::planning::profile_speed_limit(0.0, 10.0, l), std::sqrt(0.14));
+  EXPECT_EQ(airpath::planning::profile_speed_limit(0.0, 0.0, l), 0.7);
+}
+
+TEST(Trajectory, turn_in_place_is_triangular_or_trapezoidal) {
+  const TrajectoryLimits l;  // w 0.8 pi = 2.513 rad/s, alpha 0.8 3.5 = 2.8 rad/s^2
+  // 90 deg < w^2 / alpha = 2.256 rad: triangular, 2 sqrt((pi / 2) / 2.8) = 1.498 s.
+  EXPECT_DOUBLE_EQ(airpath::planning::turn_in_place_s(-kPi / 2, l), 2 * std::sqrt(kPi / 2 / 2.8));
+  // 180 deg: trapezoidal, pi / 2.513 + 2.513 / 2.8 = 2.148 s.
+  EXPECT_NEAR(airpath::planning::turn_in_place_s(kPi, l), kPi / (0.8 * kPi) + 0.8 * kPi / 2.8,
+              1e-12);
+  EXPECT_EQ(airpath::planning::turn_in_place_s(0.0, l), 0.0);
+}

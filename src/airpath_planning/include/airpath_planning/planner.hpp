@@ -37,6 +37,15 @@ class Planner : public core::Component {
     double fixed_x_m = 0.0;
     double fixed_y_m = 0.0;
     double fixed_yaw_rad = 0.0;
+    bool conditioning = StrokeConditioning{}.enabled;
+    double corner_angle_rad = StrokeConditioning{}.corner_angle_rad;
+    double corner_window_m = StrokeConditioning{}.corner_window_m;
+    double min_segment_m = StrokeConditioning{}.min_segment_m;
+    double hook_angle_rad = StrokeConditioning{}.hook_angle_rad;
+    double hook_length_m = StrokeConditioning{}.hook_length_m;
+    double smoothing_window_m = StrokeConditioning{}.smoothing_window_m;
+    double smoothing_max_m = StrokeConditioning{}.smoothing_max_m;
+    double knot_spacing_m = StrokeConditioning{}.knot_spacing_m;
     double pose_max_age_s = 0.5;
     double rest_v_m_s = RestGateSettings{}.rest_v_m_s;
     double rest_w_rad_s = RestGateSettings{}.rest_w_rad_s;
@@ -51,6 +60,9 @@ class Planner : public core::Component {
     double a_accel_m_s2 = TrajectoryLimits{}.a_accel_m_s2;
     double a_decel_m_s2 = TrajectoryLimits{}.a_decel_m_s2;
     double curvature_margin = TrajectoryLimits{}.curvature_margin;
+    double wheel_max_m_s = TrajectoryLimits{}.wheel_max_m_s;
+    double wheel_base_m = TrajectoryLimits{}.wheel_base_m;
+    double alpha_max_rad_s2 = TrajectoryLimits{}.alpha_max_rad_s2;
 
     template <class A>
     void visit(A& a) {
@@ -66,6 +78,21 @@ class Planner : public core::Component {
       a("fixed_y_m", fixed_y_m, "m", "with anchor fixed: y of the first point in map");
       a("fixed_yaw_rad", fixed_yaw_rad, "rad",
         "with anchor fixed: map heading of the drawing's up");
+      a("conditioning", conditioning, "",
+        "remove hooks, split at corners (stop, turn in place), smooth tremor between them");
+      a("corner_angle_rad", corner_angle_rad, "rad",
+        "a corner turns more than this between the chords over corner_window_m");
+      a("corner_window_m", corner_window_m, "m",
+        "arc length over which a corner's turn is measured; corners at least this far apart");
+      a("min_segment_m", min_segment_m, "m", "drawn path a corner needs on either side");
+      a("hook_angle_rad", hook_angle_rad, "rad",
+        "a reversal sharper than this within hook_length_m of an end is a hook (removed)");
+      a("hook_length_m", hook_length_m, "m", "how far from an end a hook may reach (0: none)");
+      a("smoothing_window_m", smoothing_window_m, "m",
+        "half-width of the local quadratic fit smoothing tremor between corners (0: none)");
+      a("smoothing_max_m", smoothing_max_m, "m", "the smoothing moves a point at most this far");
+      a("knot_spacing_m", knot_spacing_m, "m",
+        "the smoothed points the spline passes through are this far apart (0: all)");
       a("pose_max_age_s", pose_max_age_s, "s", "with anchor robot: refuse older robot poses");
       a("rest_v_m_s", rest_v_m_s, "m/s",
         "with anchor robot: a pose faster than this is moving: hold the stroke until rest");
@@ -81,7 +108,11 @@ class Planner : public core::Component {
       a("a_lat_max_m_s2", a_lat_max_m_s2, "m/s^2", "maximum lateral acceleration");
       a("a_accel_m_s2", a_accel_m_s2, "m/s^2", "maximum acceleration");
       a("a_decel_m_s2", a_decel_m_s2, "m/s^2", "maximum deceleration (positive)");
-      a("curvature_margin", curvature_margin, "", "share of w_max the curvature may use, (0, 1]");
+      a("curvature_margin", curvature_margin, "",
+        "share of w_max and alpha_max the path may use, (0, 1]");
+      a("wheel_max_m_s", wheel_max_m_s, "m/s", "maximum wheel speed, |v| + wheel_base_m |w| / 2");
+      a("wheel_base_m", wheel_base_m, "m", "distance between the wheels");
+      a("alpha_max_rad_s2", alpha_max_rad_s2, "rad/s^2", "maximum angular acceleration");
     }
     /// Throws ConfigError naming the first bad parameter.
     void validate() const;

@@ -11,6 +11,7 @@
 #include "airpath_planning/arc_length_core.hpp"
 #include "airpath_planning/floor_mapping_core.hpp"
 #include "airpath_planning/spline_core.hpp"
+#include "airpath_planning/stroke_conditioning_core.hpp"
 #include "airpath_planning/trajectory_core.hpp"
 
 namespace airpath::planning {
@@ -22,6 +23,7 @@ struct PlannerSettings {
   /// keeps all but exact repeats (control_spline_vision.md §2.5 suggests 1-2 px).
   double min_point_spacing_px = 1.0;
   FloorMapping mapping;
+  StrokeConditioning conditioning;       ///< hooks, corners and tremor, on the floor
   double spacing_m = 0.005;              ///< arc-length step of the trajectory (§2.6: 1-5 mm)
   size_t arc_length_subdivisions = 16;   ///< arc-length table steps per knot span
   TrajectoryLimits limits;
@@ -32,16 +34,24 @@ struct PlannerSettings {
 
 /// The result of planning one stroke.
 struct Plan {
-  std::vector<Vec2> floor_points;            ///< the kept points, m, `map` frame
-  std::vector<TrajectorySample> trajectory;  ///< arc-length samples with the speed profile
+  std::vector<Vec2> floor_points;  ///< the kept points, m, `map` frame (before conditioning)
+  /// Arc-length samples with the speed profile, segment after segment: at a corner the
+  /// segment's last sample (v = 0) is followed by the next one's first, same place and s_m.
+  std::vector<TrajectorySample> trajectory;
+  std::vector<TrajectoryCorner> corners;     ///< in order of index
   size_t input_points = 0;
+  size_t hook_points = 0;  ///< floor points removed as hooks (both ends)
   double length_m = 0.0;
   double duration_s = 0.0;
   double max_abs_kappa_1_m = 0.0;
+  /// Distances of the drawn floor points (hooks excluded) to the planned path, mm.
+  double fidelity_rms_mm = 0.0;
+  double fidelity_max_mm = 0.0;
 };
 
-/// Image stroke -> jitter filter -> floor mapping -> spline -> arc-length resampling -> speed
-/// profile. Plain computation: no DDS, no clock, no logging.
+/// Image stroke -> jitter filter -> floor mapping -> conditioning (hooks, corners, tremor) ->
+/// per segment: spline -> arc-length resampling -> speed profile from rest to rest, joined by
+/// turns in place. Plain computation: no DDS, no clock, no logging.
 class PlannerCore {
  public:
   /// Throws std::invalid_argument if 'settings' do not validate.
