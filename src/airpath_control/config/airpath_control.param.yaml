@@ -17,7 +17,7 @@ pose_timeout_s: 0.2           # no fresher pose: zero command, IDLE
 pose_lost_s: 1.0              # stale this much longer: STOPPED until a new trajectory
 goal_tolerance_m: 0.002
 goal_timeout_s: 10.0
-align_heading_rad: 0.05       # 50 Hz laws turn in place first when the heading is further off (0: never)
+align_heading_rad: 0.05       # 50 Hz laws turn in place first when the heading is further off (0: never; planned corners always turn)
 align_w_max_rad_s: 1.5
 dead_reckoning_max_s: 1.0     # odometry-only poses this long: controlled stop until mocap returns (0: never)
 pose_jump_m: 0.1              # a pose this far from where the commands should have taken the robot: STOPPED (0: off)

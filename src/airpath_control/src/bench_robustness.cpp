@@ -1,12 +1,13 @@
 // Copyright 2026 airpath developers. Apache-2.0.
 // Robustness benchmark: worlds drawn with a seed from documented ranges of a real Kobuki and a
-// real OptiTrack setup that the follower is not told, x the benchmark paths, x every controller,
+// real OptiTrack setup that the follower is not told, x the benchmark paths (the figures and the
+// stroke corpus planned by PlannerCore with its corners), x every controller,
 // x four ways of setting the follower up: nominal settings, calibrated (`airpath calibrate`'s
 // excitation and estimators on the same world), calibrated + online adaptation, online
 // adaptation alone. All in the closed loop on simulated time (SimKobukiCore behind the driver
 // core, rigid-body poses through pose fusion with the driver's odometry). Prints median, p95 and
 // worst of rms_mm and tracking_rms_mm (the evaluator's metrics), the unfinished runs, and
-// PASS/FAIL for the targets of issue 17.
+// PASS/FAIL for the targets of issues 17 and 22.
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
@@ -26,6 +27,7 @@
 #include "airpath_control/sim_figures.hpp"
 #include "airpath_control/sim_loop.hpp"
 #include "airpath_eval/evaluator_core.hpp"
+#include "airpath_planning/stroke_corpus.hpp"
 
 namespace {
 
@@ -123,7 +125,8 @@ struct Score {
 };
 
 Score run(const World& w, const Tuning& t, const std::string& controller, bool adapt,
-          const std::vector<airpath::control::TrajectorySample>& traj, uint32_t seed) {
+          const sim::CorneredTrajectory& plan, uint32_t seed) {
+  const auto& traj = plan.samples;
   FollowerSettings fs;
   fs.controller = controller;
   fs.predict = controller != "seed_arc";
@@ -143,10 +146,16 @@ Score run(const World& w, const Tuning& t, const std::string& controller, bool a
   loop.fusion_config.body_to_base = {t.body_x_m, t.body_y_m, t.body_yaw_rad};
   loop.fusion_config.mocap_latency_s = t.mocap_latency_s;
   loop.seed = seed;
-  const sim::PathRun r = sim::run_path(fs, loop, traj, 120.0);
+  // The corpus's longest plans (the spiral, 7.9 m) take over a minute: twice the plan bounds a
+  // run.
+  const sim::PathRun r =
+    sim::run_path(fs, loop, traj, std::max(120.0, 2.0 * traj.back().t_s), plan.corners);
   std::vector<airpath::eval::PlannedSample> planned;
   for (const auto& q : traj) {
     planned.push_back({q.s_m, q.t_s, q.x_m, q.y_m, q.yaw_rad, q.kappa_1_m, q.v_m_s});
+  }
+  for (const auto& c : plan.corners) {
+    planned[c.index].corner = true;
   }
   std::vector<airpath::eval::ActualSample> actual;
   for (size_t i = 0; i < r.trace.size(); ++i) {
@@ -190,14 +199,18 @@ int main(int argc, char** argv) {
   app.add_option("--worlds", worlds, "worlds drawn")->check(CLI::PositiveNumber);
   app.add_option("--seed", seed, "seed of the first world (world i: seed + i)");
   app.add_option("--jobs", jobs, "threads")->check(CLI::PositiveNumber);
-  app.add_flag("--quick", quick, "3 worlds, the gentle and high-jerk paths (smoke test)");
+  app.add_flag("--quick", quick,
+               "3 worlds, the gentle and high-jerk paths and the corpus's digit_2 (smoke test)");
+  bool corpus = true;
+  app.add_flag("--corpus,!--no-corpus", corpus,
+               "also the stroke corpus, planned by PlannerCore (default: on)");
   CLI11_PARSE(app, argc, argv);
   if (quick) {
     worlds = 3;
   }
-  std::vector<sim::Figure> paths = sim::figures();
+  std::vector<sim::Figure> figures = sim::figures();
   if (quick) {
-    paths.resize(2);
+    figures.resize(2);
   }
   const std::vector<std::string> controllers{"seed_arc", "pure_pursuit", "tracking"};
   struct Mode {
@@ -211,13 +224,25 @@ int main(int argc, char** argv) {
                                 {"adaptive", false, true}};
   airpath::planning::TrajectoryLimits limits;
   limits.v_max_m_s = 0.3;
-  std::vector<std::vector<airpath::control::TrajectorySample>> trajs;
-  for (const auto& f : paths) {
-    trajs.push_back(sim::make_trajectory(f.points, limits));
-  }
-  auto group_of = [](const std::string& path) {
-    return path == "gentle" || path == "high_jerk" ? path : std::string("drawn");
+  struct Path {
+    std::string name;
+    std::string group;  ///< "gentle", "high_jerk", "drawn" (figures) or "corpus"
+    sim::CorneredTrajectory traj;
   };
+  std::vector<Path> paths;
+  for (const auto& f : figures) {
+    const std::string group = f.name == "gentle" || f.name == "high_jerk" ? f.name : "drawn";
+    paths.push_back({f.name, group, {sim::make_trajectory(f.points, limits), {}}});
+  }
+  if (corpus) {
+    for (const auto& stroke : airpath::planning::make_corpus()) {
+      if (quick && stroke.name != "digit_2") {
+        continue;
+      }
+      const auto plan = airpath::planning::plan_corpus_stroke(stroke, limits);
+      paths.push_back({stroke.name, "corpus", {plan.trajectory, plan.corners}});
+    }
+  }
 
   // Key: group, controller, mode -> scores over worlds (and paths of the group).
   struct Cell {
@@ -228,6 +253,8 @@ int main(int argc, char** argv) {
   // Seed_arc's rms per world and group, to compare with on the same worlds.
   std::map<std::pair<std::string, int>, double> seed_rms;
   std::map<std::tuple<std::string, std::string, int>, double> mode_rms;  // group,controller/mode
+  // Corpus strokes, calibrated + adaptive: rms per stroke and controller over the worlds.
+  std::map<std::pair<std::string, std::string>, std::vector<double>> corpus_rms;
   std::vector<std::string> calibration_errors;
   std::vector<std::string> unfinished_calibrated;  // the calibrated modes' unfinished runs
   struct CalError {
@@ -265,9 +292,9 @@ int main(int argc, char** argv) {
               continue;  // the seed's law does not predict: adaptation changes nothing
             }
             const Tuning t = m.calibrated && calibrated ? *calibrated : Tuning{};
-            const Score s = run(w, t, c, m.adapt, trajs[p], wseed);
+            const Score s = run(w, t, c, m.adapt, paths[p].traj, wseed);
             std::lock_guard lock(mu);
-            Cell& cell = cells[{group_of(paths[p].name), c, m.name}];
+            Cell& cell = cells[{paths[p].group, c, m.name}];
             cell.rms.push_back(s.rms_mm);
             cell.tracking.push_back(s.tracking_mm);
             ++cell.runs;
@@ -281,6 +308,9 @@ int main(int argc, char** argv) {
             }
             if (m.name == "calibrated+adaptive") {
               mode_rms[{paths[p].name, c, i}] = s.rms_mm;
+              if (paths[p].group == "corpus") {
+                corpus_rms[{paths[p].name, c}].push_back(s.rms_mm);
+              }
             }
           }
         }
@@ -317,7 +347,7 @@ int main(int argc, char** argv) {
               quantile(cal_error.heading_deg, 0.5), quantile(cal_error.heading_deg, 1.0));
   std::printf("\n%-12s %-13s %-20s %27s %30s %12s\n", "paths", "controller", "mode",
               "rms_mm med / p95 / worst", "tracking_rms_mm med / p95 / worst", "unfinished");
-  for (const std::string g : {"gentle", "high_jerk", "drawn"}) {
+  for (const std::string g : {"gentle", "high_jerk", "drawn", "corpus"}) {
     for (const auto& c : controllers) {
       for (const Mode& m : modes) {
         const auto it = cells.find({g, c, m.name});
@@ -380,6 +410,15 @@ int main(int argc, char** argv) {
                   "ratio, worst %.1fx) >= 5x", c.c_str(), quantile(ratios, 0.5),
                   quantile(ratios, 0.0));
     check(quantile(ratios, 0.5) >= 5.0, buf);
+    // Issue 22: every corpus stroke after calibration, the median over the worlds.
+    for (const auto& [key, rms] : corpus_rms) {
+      if (key.second == c) {
+        std::snprintf(buf, sizeof buf, "%-12s %-10s median %.3f mm <= 2.0 (p95 %.3f, worst "
+                      "%.3f)", c.c_str(), key.first.c_str(), quantile(rms, 0.5),
+                      quantile(rms, 0.95), quantile(rms, 1.0));
+        check(quantile(rms, 0.5) <= 2.0, buf);
+      }
+    }
   }
   std::printf("%s\n", all ? "all targets met" : "some targets missed");
   return 0;

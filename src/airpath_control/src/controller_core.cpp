@@ -8,6 +8,7 @@
 #include <numbers>
 #include <optional>
 #include <stdexcept>
+#include <string>
 
 namespace airpath::control {
 
@@ -128,6 +129,58 @@ double TrajectoryRef::max_abs_kappa(double s0_m, double s1_m) const {
     k = std::max(k, std::abs(samples_[i].kappa_1_m));
   }
   return k;
+}
+
+std::vector<PathSegment> split_at_corners(std::vector<TrajectorySample> samples,
+                                          std::span<const planning::TrajectoryCorner> corners) {
+  TrajectoryRef whole(std::move(samples));  // checks the samples
+  std::vector<PathSegment> out;
+  if (corners.empty()) {
+    out.push_back({std::move(whole), 0.0});
+    return out;
+  }
+  const std::vector<TrajectorySample>& q = whole.samples();
+  // The planner writes both samples of a corner from the same numbers; this only tolerates
+  // a rounding.
+  constexpr double kSameM = 1e-6;
+  for (size_t j = 0; j < corners.size(); ++j) {
+    const size_t i = corners[j].index;
+    const std::string which = "corner " + std::to_string(j + 1) + " (sample " +
+                              std::to_string(i) + ")";
+    if (j > 0 && i <= corners[j - 1].index) {
+      throw std::invalid_argument(which + ": corner indices must increase");
+    }
+    if (i + 1 >= q.size()) {
+      throw std::invalid_argument(which + ": index + 1 is not one of the " +
+                                  std::to_string(q.size()) + " samples");
+    }
+    const double apart_m = std::hypot(q[i + 1].x_m - q[i].x_m, q[i + 1].y_m - q[i].y_m);
+    if (apart_m > kSameM || std::abs(q[i + 1].s_m - q[i].s_m) > kSameM) {
+      char text[128];
+      std::snprintf(text, sizeof text, ": samples %zu and %zu are %.3f mm and %.3f mm of arc apart",
+                    i, i + 1, 1e3 * apart_m, 1e3 * std::abs(q[i + 1].s_m - q[i].s_m));
+      throw std::invalid_argument(which + text + " (must be the same place)");
+    }
+  }
+  size_t first = 0;
+  for (size_t j = 0; j <= corners.size(); ++j) {
+    const size_t last = j < corners.size() ? corners[j].index : q.size() - 1;
+    if (q[last].s_m > q[first].s_m) {
+      std::vector<TrajectorySample> piece(q.begin() + static_cast<std::ptrdiff_t>(first),
+                                          q.begin() + static_cast<std::ptrdiff_t>(last) + 1);
+      const double s0 = first == 0 ? 0.0 : piece.front().s_m;
+      if (first > 0) {
+        const double t0 = piece.front().t_s;
+        for (TrajectorySample& p : piece) {
+          p.s_m -= s0;
+          p.t_s -= t0;
+        }
+      }
+      out.push_back({TrajectoryRef(std::move(piece)), s0});
+    }
+    first = last + 1;
+  }
+  return out;  // not empty: the corners keep the arc length, so some piece has it
 }
 
 // ---- parameters ----

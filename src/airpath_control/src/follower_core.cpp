@@ -134,16 +134,21 @@ void FollowerCore::set_state(FollowerState s, std::string reason) {
 }
 
 void FollowerCore::set_trajectory(std::vector<TrajectorySample> samples,
-                                  uint32_t trajectory_id, std::optional<uint32_t> stroke_id) {
+                                  uint32_t trajectory_id, std::optional<uint32_t> stroke_id,
+                                  std::vector<planning::TrajectoryCorner> corners) {
   if (settings_.follow_mode) {
     return;  // follow mode drives after the target only
   }
-  TrajectoryRef ref(std::move(samples));  // throws before anything changes
+  // Throws before anything changes.
+  std::vector<PathSegment> segments = split_at_corners(std::move(samples), corners);
   auto controller = make_controller(settings_.controller, settings_.params, settings_.limits);
   // Starting a law re-times or checks the trajectory; a trajectory it refuses must be refused
   // here, not throw later from the tick. The real start comes after the turn in place.
-  make_controller(settings_.controller, settings_.params, settings_.limits)->start(ref);
-  ref_.emplace(std::move(ref));
+  for (const PathSegment& piece : segments) {
+    make_controller(settings_.controller, settings_.params, settings_.limits)->start(piece.ref);
+  }
+  segments_ = std::move(segments);
+  segment_ = 0;
   controller_ = std::move(controller);
   trajectory_id_ = trajectory_id;
   stroke_id_ = stroke_id;
@@ -174,7 +179,7 @@ void FollowerCore::on_pose(const Pose2& pose, int64_t stamp_ns, bool dead_reckon
   }
   // Path mode only: follow mode re-aims at the target from whatever pose comes, and leaves a
   // stop by itself, so a latch there would last one tick.
-  const bool has_work = !settings_.follow_mode && ref_.has_value();
+  const bool has_work = !settings_.follow_mode && !segments_.empty();
   if (pose_ && has_work && state_ != FollowerState::kStopped &&
       state_ != FollowerState::kFinished && stamp_ns > pose_ns_) {
     // Where the commands sent since the last pose should have taken the robot. After a gap
@@ -219,14 +224,15 @@ void FollowerCore::on_gesture(uint32_t stroke_id) {
     return;
   }
   last_gesture_ = stroke_id;
-  if (!ref_ || stroke_id_ == stroke_id) {
+  if (segments_.empty() || stroke_id_ == stroke_id) {
     return;  // nothing driven, or the stroke this trajectory was planned from
   }
   if (state_ != FollowerState::kFollowing && state_ != FollowerState::kIdle) {
     return;  // FINISHED or STOPPED: at rest already
   }
   // The old path is obsolete: brake within the limits (tick()) and wait for the new one.
-  ref_.reset();
+  segments_.clear();
+  segment_ = 0;
   controller_.reset();
   stroke_id_.reset();
   braking_ = true;
@@ -275,7 +281,8 @@ Twist FollowerCore::tick(int64_t now_ns) {
   if (estimator_ && estimator_->update(predictor_)) {
     predictor_.set_model(estimator_->model());
   }
-  const bool has_work = settings_.follow_mode ? target_.newest_ns().has_value() : ref_.has_value();
+  const bool has_work =
+    settings_.follow_mode ? target_.newest_ns().has_value() : !segments_.empty();
   if (settings_.follow_mode && state_ == FollowerState::kStopped && !safety_) {
     // Follow mode has no next trajectory to restart it: it goes on once the bumper, cliff and
     // wheel-drop inputs are clear (the person walked on) and pose and target are fresh again.
@@ -293,7 +300,8 @@ Twist FollowerCore::tick(int64_t now_ns) {
   }
   const int64_t timeout_ns = static_cast<int64_t>(settings_.pose_timeout_s * 1e9);
   if (pose_ && !settings_.follow_mode) {
-    goal_distance_m_ = std::hypot(ref_->goal().x_m - pose_->x_m, ref_->goal().y_m - pose_->y_m);
+    const TrajectorySample& end = segments_.back().ref.goal();
+    goal_distance_m_ = std::hypot(end.x_m - pose_->x_m, end.y_m - pose_->y_m);
   }
   if (!pose_ || now_ns - pose_ns_ > timeout_ns) {
     // Before the first pose there is nothing to lose: wait (zero) for it, however long. Path
@@ -326,7 +334,7 @@ int64_t FollowerCore::horizon_ns() const {
 
 bool FollowerCore::goal_reached(int64_t now_ns) const {
   const Pose2 rest = predictor_.stopping_pose(*pose_, pose_ns_, now_ns);
-  const TrajectorySample& g = ref_->goal();
+  const TrajectorySample& g = ref().goal();  // the end, or the corner that ends this piece
   const double dx = rest.x_m - g.x_m;
   const double dy = rest.y_m - g.y_m;
   const double d = std::hypot(dx, dy);
@@ -345,7 +353,7 @@ std::optional<Twist> FollowerCore::align_tick(double dt_s) {
   constexpr double kDoneRad = 0.005;
   constexpr double kRestRadS = 0.05;
   constexpr double kGain1S = 3.0;
-  const double error = wrap_angle(ref_->samples().front().yaw_rad - control_pose_.yaw_rad);
+  const double error = wrap_angle(ref().samples().front().yaw_rad - control_pose_.yaw_rad);
   if (!aligning_) {
     // The seed's law is kept as it was: it never turned first.
     if (settings_.align_heading_rad <= 0.0 || !controller_->uses_prediction() ||
@@ -366,6 +374,15 @@ std::optional<Twist> FollowerCore::align_tick(double dt_s) {
   return limiter_.step({0.0, std::copysign(w, error)}, dt_s);
 }
 
+std::string FollowerCore::following_reason() const {
+  // Stopping at the corner that ends this piece, or turning at the one that starts it.
+  const size_t k = stopping_ ? segment_ + 1 : (started_ ? 0 : segment_);
+  if (k == 0 || k >= segments_.size()) {
+    return "";
+  }
+  return "corner " + std::to_string(k) + " of " + std::to_string(segments_.size() - 1);
+}
+
 Twist FollowerCore::path_tick(int64_t now_ns, double dt_s) {
   if (settings_.dead_reckoning_max_s > 0.0 && dead_reckoning_since_ns_ >= 0 &&
       static_cast<double>(pose_ns_ - dead_reckoning_since_ns_) * 1e-9 >
@@ -376,7 +393,7 @@ Twist FollowerCore::path_tick(int64_t now_ns, double dt_s) {
     predictor_.record(now_ns, cmd);
     return cmd;
   }
-  set_state(FollowerState::kFollowing, "");
+  set_state(FollowerState::kFollowing, following_reason());
   const bool predict = settings_.predict && controller_->uses_prediction();
   const int64_t latency_ns = horizon_ns();
   control_pose_ = predict ? predictor_.predict(*pose_, pose_ns_, now_ns + latency_ns) : *pose_;
@@ -385,9 +402,12 @@ Twist FollowerCore::path_tick(int64_t now_ns, double dt_s) {
       predictor_.record(now_ns, *turn);
       return *turn;
     }
-    controller_->start(*ref_);
+    controller_->start(ref());
     started_ = true;
+    set_state(FollowerState::kFollowing, "");  // on the next piece after a corner's turn
   }
+  const bool corner_ahead = segment_ + 1 < segments_.size();
+  const double s0_m = segments_[segment_].s0_m;
   Twist cmd;
   if (stopping_) {
     cmd = limiter_.step({}, dt_s);
@@ -399,13 +419,13 @@ Twist FollowerCore::path_tick(int64_t now_ns, double dt_s) {
     in.last_command = limiter_.current();
     in.at_rest = predictor_.at_rest(now_ns);
     const ControlOutput out = controller_->update(in);
-    progress_m_ = out.progress_m;
+    progress_m_ = s0_m + out.progress_m;
     if (settings_.stall_timeout_s > 0.0 && !out.at_end) {
       // The time spent without progress, counted only while following (a stale pose or a
       // controlled stop pauses it); at the end the goal timeout decides instead.
       // The measured pose's place on the path: a law's own progress may run on the
       // prediction, which moves with the commands even when the wheels are held.
-      const double s_m = ref_->project({pose_->x_m, pose_->y_m}, stall_at_m_, 0.05, 0.3);
+      const double s_m = ref().project({pose_->x_m, pose_->y_m}, stall_at_m_, 0.05, 0.3);
       stall_at_m_ = std::max(stall_at_m_, s_m);
       if (stall_at_m_ > stall_progress_m_ + kStallProgressM) {
         stall_progress_m_ = stall_at_m_;
@@ -416,7 +436,8 @@ Twist FollowerCore::path_tick(int64_t now_ns, double dt_s) {
       if (stall_s_ > settings_.stall_timeout_s) {
         char text[120];
         std::snprintf(text, sizeof text, "stalled: no progress for %g s at %.3f of %.3f m",
-                      settings_.stall_timeout_s, stall_at_m_, ref_->length_m());
+                      settings_.stall_timeout_s, s0_m + stall_at_m_,
+                      segments_.back().s0_m + segments_.back().ref.length_m());
         stop(text);
         predictor_.record(now_ns, {});
         return {};
@@ -424,25 +445,45 @@ Twist FollowerCore::path_tick(int64_t now_ns, double dt_s) {
     }
     if (out.at_end) {
       at_end_s_ += dt_s;
+      // A corner is stopped at as the end is; one not reached in goal_timeout_s is left as it
+      // is (the next piece starts from where the robot rests).
       if (goal_reached(now_ns)) {
         stopping_ = true;
         const Pose2 rest = predictor_.stopping_pose(*pose_, pose_ns_, now_ns);
-        const double miss_m = std::hypot(rest.x_m - ref_->goal().x_m, rest.y_m - ref_->goal().y_m);
-        if (miss_m > 2.0 * settings_.goal_tolerance_m) {
+        const double miss_m = std::hypot(rest.x_m - ref().goal().x_m, rest.y_m - ref().goal().y_m);
+        if (miss_m > 2.0 * settings_.goal_tolerance_m && !corner_ahead) {
           finish_reason_ = "goal missed by " + std::to_string(static_cast<int>(1e3 * miss_m)) +
                            " mm";
         }
       } else if (at_end_s_ > settings_.goal_timeout_s) {
         stopping_ = true;
-        finish_reason_ = "goal not reached";
+        if (!corner_ahead) {
+          finish_reason_ = "goal not reached";
+        }
+      }
+      if (stopping_) {
+        set_state(FollowerState::kFollowing, following_reason());
       }
     }
     cmd = limiter_.step(stopping_ ? Twist{} : out.command, dt_s);
   }
   predictor_.record(now_ns, cmd);
   if (stopping_ && cmd == Twist{}) {
-    progress_m_ = ref_->length_m();
-    set_state(FollowerState::kFinished, finish_reason_);
+    progress_m_ = s0_m + ref().length_m();
+    if (corner_ahead) {
+      // At rest on the corner: the next piece starts with the turn in place to its heading,
+      // whatever align_heading_rad (the stop is planned for it) and for every law.
+      ++segment_;
+      started_ = false;
+      aligning_ = true;
+      stopping_ = false;
+      at_end_s_ = 0.0;
+      stall_s_ = 0.0;
+      stall_progress_m_ = 0.0;
+      stall_at_m_ = 0.0;
+    } else {
+      set_state(FollowerState::kFinished, finish_reason_);
+    }
   }
   return cmd;
 }

@@ -206,14 +206,21 @@ void PathFollower::on_trajectory(const msg::Trajectory& t) {
     const msg::TrajectoryPoint& q = t.points._buffer[i];
     samples[i] = {q.s_m, q.t_s, q.x_m, q.y_m, q.yaw_rad, q.kappa_1_m, q.v_m_s, q.a_m_s2};
   }
+  std::vector<planning::TrajectoryCorner> corners(t.corners._length);
+  for (uint32_t i = 0; i < t.corners._length; ++i) {
+    const msg::TrajectoryCorner& c = t.corners._buffer[i];
+    corners[i] = {c.index, c.turn_rad, c.turn_s};
+  }
   try {
-    core_->set_trajectory(std::move(samples), t.trajectory_id, t.stroke_id);
+    // Checks the corners against the points too (split_at_corners()).
+    core_->set_trajectory(std::move(samples), t.trajectory_id, t.stroke_id, std::move(corners));
   } catch (const std::invalid_argument& e) {
     ctx_->log().error("trajectory {} ignored: {}", t.trajectory_id, e.what());
     return;
   }
-  ctx_->log().info("following trajectory {}: {:.3f} m, {:.2f} s, {} samples", t.trajectory_id,
-                   t.length_m, t.duration_s, t.points._length);
+  ctx_->log().info("following trajectory {}: {:.3f} m, {:.2f} s, {} samples, {} corners",
+                   t.trajectory_id, t.length_m, t.duration_s, t.points._length,
+                   t.corners._length);
   report_change();
 }
 

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 #include "airpath_planning/arc_length_core.hpp"
 #include "airpath_planning/spline_core.hpp"
@@ -114,6 +115,10 @@ void ClosedLoop::step_ms() {
       robot_.receive(tx_, now);
     }
   }
+  if (follower_.changes() != seen_changes_) {
+    seen_changes_ = follower_.changes();
+    changes_.push_back({now_s(), follower_.state(), follower_.reason()});
+  }
 }
 
 void ClosedLoop::run_until(double t_s) {
@@ -144,8 +149,45 @@ std::vector<TrajectorySample> make_trajectory(std::span<const Vec2> points,
   return planning::time_parametrise(path, limits);
 }
 
+CorneredTrajectory make_cornered_trajectory(std::span<const std::vector<Vec2>> legs,
+                                            const planning::TrajectoryLimits& limits,
+                                            double spacing_m) {
+  if (legs.empty()) {
+    throw std::invalid_argument("make_cornered_trajectory needs at least one leg");
+  }
+  CorneredTrajectory out;
+  for (size_t j = 0; j < legs.size(); ++j) {
+    std::vector<TrajectorySample> leg = make_trajectory(legs[j], limits, spacing_m);
+    if (j == 0) {
+      out.samples = std::move(leg);
+      continue;
+    }
+    const TrajectorySample corner = out.samples.back();
+    if (std::hypot(legs[j].front().x - corner.x_m, legs[j].front().y - corner.y_m) > 1e-9) {
+      throw std::invalid_argument("leg " + std::to_string(j) +
+                                  " does not start where the one before ends");
+    }
+    const double turn_rad = wrap_angle(leg.front().yaw_rad - corner.yaw_rad);
+    // Rest to rest: triangular below the top rate, else trapezoidal.
+    const double w = limits.curvature_margin * limits.w_max_rad_s;
+    const double alpha = kobuki::AccelerationLimits{}.angular_accel_rad_s2;
+    const double a = std::abs(turn_rad);
+    const double turn_s = a < w * w / alpha ? 2.0 * std::sqrt(a / alpha) : a / w + w / alpha;
+    out.corners.push_back({out.samples.size() - 1, turn_rad, turn_s});
+    leg.front().x_m = corner.x_m;  // exactly the same place
+    leg.front().y_m = corner.y_m;
+    for (TrajectorySample& q : leg) {
+      q.s_m += corner.s_m;
+      q.t_s += corner.t_s + turn_s;
+      out.samples.push_back(q);
+    }
+  }
+  return out;
+}
+
 PathRun run_path(const FollowerSettings& follower, LoopSettings loop,
-                 const std::vector<TrajectorySample>& trajectory, double max_s) {
+                 const std::vector<TrajectorySample>& trajectory, double max_s,
+                 std::span<const planning::TrajectoryCorner> corners) {
   if (trajectory.size() < 2) {
     throw std::invalid_argument("run_path needs a trajectory of at least two samples");
   }
@@ -157,7 +199,8 @@ PathRun run_path(const FollowerSettings& follower, LoopSettings loop,
   const double t0 = cl.now_s();
   const size_t first_tick = cl.ticks().size();
   const size_t first_sample = cl.trace().size();
-  cl.follower().set_trajectory(trajectory, 1);
+  const size_t first_change = cl.changes().size();
+  cl.follower().set_trajectory(trajectory, 1, std::nullopt, {corners.begin(), corners.end()});
   cl.run_while_following(max_s);
   PathRun run;
   run.duration_s = cl.now_s() - t0;
@@ -166,6 +209,10 @@ PathRun run_path(const FollowerSettings& follower, LoopSettings loop,
   run.planned_duration_s = trajectory.back().t_s;
   run.ticks.assign(cl.ticks().begin() + static_cast<std::ptrdiff_t>(first_tick),
                    cl.ticks().end());
+  for (size_t i = first_change; i < cl.changes().size(); ++i) {
+    run.changes.push_back(cl.changes()[i]);
+    run.changes.back().t_s -= t0;
+  }
   // To rest (at most 2 s more): the samples at rest would only repeat the last one.
   const double limit_s = cl.now_s() + 2.0;
   while (cl.now_s() < limit_s &&

@@ -3,6 +3,7 @@
 // firmware limits, BaseControl quantisation) and mocap-like poses, on simulated time.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
@@ -265,4 +266,122 @@ TEST(ClosedLoopStall, a_robot_that_makes_no_progress_stops_instead_of_spinning_o
     EXPECT_LT(run.duration_s, 5.5) << controller;
     EXPECT_EQ(run.ticks.back().command, Twist{}) << controller;
   }
+}
+
+namespace {
+
+// Two straight legs of 0.5 m at 90 deg (a left turn) joined by a planned corner.
+sim::CorneredTrajectory right_angle() {
+  std::vector<std::vector<Vec2>> legs(2);
+  for (int i = 0; i <= 5; ++i) {
+    legs[0].push_back({0.1 * i, 0.0});
+    legs[1].push_back({0.5, 0.1 * i});
+  }
+  return sim::make_cornered_trajectory(legs, limits());
+}
+
+// The ground truth at time 't_s' of 'run' (the first mocap sample at or after it).
+size_t trace_index(const sim::PathRun& run, double t_s) {
+  size_t i = 0;
+  while (i + 1 < run.trace_t_s.size() && run.trace_t_s[i] < t_s) {
+    ++i;
+  }
+  return i;
+}
+
+}  // namespace
+
+TEST(ClosedLoopCorners, the_50_hz_laws_stop_at_a_planned_corner_turn_in_place_and_go_on) {
+  const sim::CorneredTrajectory c = right_angle();
+  ASSERT_EQ(c.corners.size(), 1u);
+  const TrajectorySample& corner = c.samples[c.corners[0].index];
+  ASSERT_NEAR(corner.x_m, 0.5, 1e-9);
+  ASSERT_NEAR(c.samples[c.corners[0].index + 1].yaw_rad, std::numbers::pi / 2.0, 1e-9);
+  for (const char* controller : {"pure_pursuit", "tracking"}) {
+    FollowerSettings fs;
+    fs.controller = controller;
+    const sim::PathRun run = sim::run_path(fs, sim::LoopSettings{}, c.samples, 120.0, c.corners);
+    EXPECT_EQ(run.state, FollowerState::kFinished) << controller << ": " << run.reason;
+    EXPECT_EQ(run.reason, "") << controller;
+    EXPECT_LE(run.goal_error_m, 0.003) << controller;
+    EXPECT_LE(run.deviation.rms_m, 0.001) << controller;
+    EXPECT_LE(run.deviation.max_m, 0.003) << controller;
+    expect_within_limits(run.ticks);
+    // FOLLOWING throughout: "corner 1 of 1" while stopping and turning, then the second leg.
+    double corner_from = -1.0;
+    double corner_to = -1.0;
+    for (const sim::ChangeRecord& r : run.changes) {
+      EXPECT_NE(r.state, FollowerState::kStopped) << controller << " at " << r.t_s << ": "
+                                                  << r.reason;
+      if (r.reason == "corner 1 of 1") {
+        EXPECT_EQ(r.state, FollowerState::kFollowing) << controller;
+        EXPECT_LT(corner_from, 0.0) << controller << ": the corner once";
+        corner_from = r.t_s;
+      } else if (corner_from >= 0.0 && corner_to < 0.0) {
+        EXPECT_EQ(r.state, FollowerState::kFollowing) << controller;
+        EXPECT_EQ(r.reason, "") << controller;
+        corner_to = r.t_s;
+      }
+    }
+    ASSERT_GE(corner_from, 0.0) << controller;
+    ASSERT_GT(corner_to, corner_from) << controller;
+    // At the end of the turn: at rest on the corner, facing along the second leg.
+    const size_t i = trace_index(run, corner_to);
+    EXPECT_LE(std::hypot(run.trace[i].x - corner.x_m, run.trace[i].y - corner.y_m), 0.003)
+      << controller;
+    EXPECT_NEAR(run.trace_yaw_rad[i], std::numbers::pi / 2.0, 0.02) << controller;
+    // The turn is in place: once the forward command has ramped to zero at the corner it
+    // stays zero while the heading turns.
+    bool stopped = false;
+    double w_max = 0.0;
+    for (const sim::TickRecord& r : run.ticks) {
+      const double t_s = r.t_s - (run.ticks.front().t_s - 0.02);  // from the trajectory's start
+      if (t_s < corner_from || t_s >= corner_to) {
+        continue;
+      }
+      stopped = stopped || r.command.v_m_s == 0.0;
+      if (stopped) {
+        EXPECT_EQ(r.command.v_m_s, 0.0) << controller << " at " << r.t_s;
+        w_max = std::max(w_max, r.command.w_rad_s);
+      }
+    }
+    EXPECT_GT(w_max, 1.0) << controller;  // turned left, at up to align_w_max_rad_s
+    std::printf("%s, right-angle corner: RMS %.3f / max %.3f mm, goal %.2f mm, stop and turn "
+                "%.2f s, run %.1f s of %.1f s planned\n", controller,
+                1e3 * run.deviation.rms_m, 1e3 * run.deviation.max_m, 1e3 * run.goal_error_m,
+                corner_to - corner_from, run.duration_s, run.planned_duration_s);
+    // The same samples as one smooth path: the laws cut the corner.
+    const sim::PathRun cut = sim::run_path(fs, sim::LoopSettings{}, c.samples, 120.0);
+    EXPECT_GT(cut.deviation.max_m, 3.0 * run.deviation.max_m) << controller;
+    for (const sim::ChangeRecord& r : cut.changes) {
+      EXPECT_EQ(r.reason.find("corner"), std::string::npos) << controller;
+    }
+    std::printf("%s, the same without the corner: RMS %.3f / max %.3f mm\n", controller,
+                1e3 * cut.deviation.rms_m, 1e3 * cut.deviation.max_m);
+  }
+}
+
+TEST(ClosedLoopCorners, seed_arc_stops_and_turns_at_a_planned_corner_too) {
+  // The seed's law has no prediction: it aims its arcs at the corner as at the end (at most 5
+  // from rest until the resting point is within twice the goal tolerance), then turns in place
+  // on the measured heading and starts its arcs on the second leg.
+  const sim::CorneredTrajectory c = right_angle();
+  FollowerSettings fs;
+  fs.controller = "seed_arc";
+  const sim::PathRun run = sim::run_path(fs, sim::LoopSettings{}, c.samples, 120.0, c.corners);
+  EXPECT_EQ(run.state, FollowerState::kFinished) << run.reason;
+  EXPECT_LE(run.goal_error_m, 0.005);
+  expect_within_limits(run.ticks);
+  bool cornered = false;
+  for (const sim::ChangeRecord& r : run.changes) {
+    EXPECT_NE(r.state, FollowerState::kStopped) << r.reason;
+    cornered = cornered || r.reason == "corner 1 of 1";
+  }
+  EXPECT_TRUE(cornered);
+  const sim::PathRun cut = sim::run_path(fs, sim::LoopSettings{}, c.samples, 120.0);
+  EXPECT_LT(run.deviation.max_m, 0.5 * cut.deviation.max_m);
+  std::printf("seed_arc, right-angle corner: RMS %.3f / max %.3f mm, goal %.2f mm, run %.1f s; "
+              "without the corner RMS %.3f / max %.3f mm\n", 1e3 * run.deviation.rms_m,
+              1e3 * run.deviation.max_m, 1e3 * run.goal_error_m, run.duration_s,
+              1e3 * cut.deviation.rms_m, 1e3 * cut.deviation.max_m);
 }

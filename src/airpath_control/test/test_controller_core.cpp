@@ -177,6 +177,7 @@ TEST(Retime, keeps_a_feasible_profile_and_slows_where_the_wheels_cannot_follow) 
   // 0.7 m/s on a 0.5 m circle needs 0.7 + 0.7 * 2 * 0.115 = 0.86 m/s on the outer wheel.
   airpath::planning::TrajectoryLimits fast;
   fast.a_lat_max_m_s2 = 10.0;
+  fast.wheel_max_m_s = 10.0;  // a plan that ignores the wheels (the planner now limits them)
   const auto tight = circle(0.5, fast);
   const auto re = retime(tight, MotionLimits{});
   double vmax = 0.0;

@@ -403,3 +403,83 @@ TEST(FollowerCore, a_new_gesture_brakes_to_rest_within_the_limits_and_drops_the_
   EXPECT_EQ(done.state(), FollowerState::kIdle);
   EXPECT_EQ(done.changes(), 0u);
 }
+
+namespace {
+
+// Two straight legs of 0.5 m at 90 deg joined by a planned corner (sim::make_cornered_trajectory).
+airpath::control::sim::CorneredTrajectory right_angle() {
+  std::vector<std::vector<Vec2>> legs(2);
+  for (int i = 0; i <= 5; ++i) {
+    legs[0].push_back({0.1 * i, 0.0});
+    legs[1].push_back({0.5, 0.1 * i});
+  }
+  airpath::planning::TrajectoryLimits l;
+  l.v_max_m_s = 0.3;
+  return airpath::control::sim::make_cornered_trajectory(legs, l);
+}
+
+}  // namespace
+
+TEST(SplitAtCorners, cuts_at_each_corner_and_rebases_every_piece_after_the_first) {
+  using airpath::control::split_at_corners;
+  const auto c = right_angle();
+  const size_t k = c.corners[0].index;
+  EXPECT_NEAR(c.corners[0].turn_rad, std::acos(0.0), 1e-9);
+  EXPECT_GT(c.corners[0].turn_s, 0.0);
+  const auto pieces = split_at_corners(c.samples, c.corners);
+  ASSERT_EQ(pieces.size(), 2u);
+  EXPECT_EQ(pieces[0].ref.samples().size(), k + 1);
+  EXPECT_EQ(pieces[1].ref.samples().size(), c.samples.size() - k - 1);
+  EXPECT_EQ(pieces[0].s0_m, 0.0);
+  EXPECT_DOUBLE_EQ(pieces[1].s0_m, c.samples[k].s_m);
+  EXPECT_NEAR(pieces[0].ref.goal().x_m, 0.5, 1e-9);
+  EXPECT_EQ(pieces[0].ref.goal().v_m_s, 0.0);
+  EXPECT_EQ(pieces[1].ref.samples().front().s_m, 0.0);
+  EXPECT_EQ(pieces[1].ref.samples().front().t_s, 0.0);
+  EXPECT_NEAR(pieces[1].ref.samples().front().yaw_rad, std::acos(0.0), 1e-9);
+  EXPECT_NEAR(pieces[1].s0_m + pieces[1].ref.length_m(), c.samples.back().s_m, 1e-12);
+  // The second piece's timing is the plan's after the turn.
+  EXPECT_NEAR(pieces[1].ref.duration_s(),
+              c.samples.back().t_s - c.samples[k].t_s - c.corners[0].turn_s, 1e-9);
+  // No corners: one piece, the samples as they were.
+  const auto whole = split_at_corners(c.samples, {});
+  ASSERT_EQ(whole.size(), 1u);
+  EXPECT_EQ(whole[0].ref.samples().size(), c.samples.size());
+  EXPECT_EQ(whole[0].ref.duration_s(), c.samples.back().t_s);
+  // Two corners in a row (a piece of zero length): one turn.
+  auto twice = c.samples;
+  twice.insert(twice.begin() + static_cast<std::ptrdiff_t>(k) + 1, twice[k + 1]);
+  for (size_t i = k + 2; i < twice.size(); ++i) {
+    twice[i].t_s += 0.5;
+  }
+  const std::vector<airpath::planning::TrajectoryCorner> two{{k, 1.0, 0.5}, {k + 1, 0.57, 0.5}};
+  EXPECT_EQ(split_at_corners(twice, two).size(), 2u);
+}
+
+TEST(FollowerCore, corners_that_do_not_fit_the_points_are_refused_and_the_old_trajectory_kept) {
+  const auto c = right_angle();
+  const size_t k = c.corners[0].index;
+  Rig rig;
+  rig.core.set_trajectory(straight(), 1);
+  rig.tick();
+  const auto refused = [&](std::vector<airpath::planning::TrajectoryCorner> corners,
+                           const std::string& says) {
+    try {
+      rig.core.set_trajectory(c.samples, 2, std::nullopt, std::move(corners));
+      ADD_FAILURE() << "accepted; expected: " << says;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(says), std::string::npos) << e.what();
+    }
+    EXPECT_EQ(rig.core.trajectory_id(), 1u);
+    EXPECT_EQ(rig.core.corner_count(), 0u);
+    EXPECT_EQ(rig.core.state(), FollowerState::kFollowing);
+  };
+  refused({{k, 1.57, 1.0}, {k, 1.57, 1.0}}, "corner 2 (sample " + std::to_string(k) +
+                                              "): corner indices must increase");
+  refused({{c.samples.size() - 1, 0.0, 0.0}}, "index + 1 is not one of the");
+  refused({{k - 1, 1.57, 1.0}}, "(must be the same place)");
+  rig.core.set_trajectory(c.samples, 3, std::nullopt, c.corners);
+  EXPECT_EQ(rig.core.trajectory_id(), 3u);
+  EXPECT_EQ(rig.core.corner_count(), 1u);
+  EXPECT_EQ(rig.core.corners_passed(), 0u);
+}

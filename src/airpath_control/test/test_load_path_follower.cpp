@@ -337,3 +337,73 @@ TEST(LoadPathFollower, a_new_gesture_brakes_the_robot_and_the_status_carries_the
     prev = v;
   }
 }
+
+TEST(LoadPathFollower, trajectory_corners_are_taken_from_the_message_and_bad_ones_refused) {
+  FollowerHost host("{}");
+  const Participant participant(test_domain());
+  const airpath::core::Clock clock;
+  Executor exec(participant, clock, 1);
+  auto& strand = exec.create_strand("test");
+  Writer<airpath::msg::Pose2D> pose_writer(participant, "robot/pose",
+                                           airpath::core::qos_profile("pose"), &clock);
+  Writer<airpath::msg::Trajectory> traj_writer(participant, "plan/trajectory",
+                                               airpath::core::qos_profile("latched"), &clock);
+  std::vector<std::vector<airpath::control::Vec2>> legs(2);
+  for (int i = 0; i <= 5; ++i) {
+    legs[0].push_back({0.1 * i, 0.0});
+    legs[1].push_back({0.5, 0.1 * i});
+  }
+  const auto c = airpath::control::sim::make_cornered_trajectory(legs, {});
+  std::vector<airpath::msg::TrajectoryPoint> points;
+  for (const auto& q : c.samples) {
+    points.push_back({q.s_m, q.t_s, q.x_m, q.y_m, q.yaw_rad, q.kappa_1_m, q.v_m_s, q.a_m_s2});
+  }
+  std::vector<airpath::msg::TrajectoryCorner> corners;
+  for (const auto& k : c.corners) {
+    corners.push_back({static_cast<uint32_t>(k.index), k.turn_rad, k.turn_s});
+  }
+  airpath::msg::Trajectory traj{};
+  traj.header.frame_id = const_cast<char*>("map");
+  traj.length_m = c.samples.back().s_m;
+  traj.duration_s = c.samples.back().t_s;
+  traj.points._buffer = points.data();
+  traj.points._length = traj.points._maximum = static_cast<uint32_t>(points.size());
+  traj.points._release = false;
+  traj.corners._buffer = corners.data();
+  traj.corners._length = traj.corners._maximum = static_cast<uint32_t>(corners.size());
+  traj.corners._release = false;
+  // First with the corner one sample early: not the same place twice, refused.
+  traj.trajectory_id = 8;
+  --corners[0].index;
+  traj_writer.write(traj);
+
+  bool bad_seen = false;
+  bool good_following = false;
+  Reader<airpath::msg::FollowerStatus> status(
+    participant, "control/status", airpath::core::qos_profile("state"), exec, strand,
+    [&](const airpath::msg::FollowerStatus& s, const dds_sample_info_t&) {
+      bad_seen = bad_seen || s.trajectory_id == 8;
+      if (s.state == airpath_msg_FOLLOWER_FOLLOWING && s.trajectory_id == 9) {
+        good_following = true;
+        exec.stop();
+      }
+    });
+  int poses = 0;
+  auto pose_timer = exec.add_timer(strand, 10'000'000, [&] {
+    airpath::msg::Pose2D p{};
+    p.header.stamp_ns = clock.now_ns();
+    p.header.frame_id = const_cast<char*>("map");
+    p.source = airpath_msg_POSE_SOURCE_MOCAP;
+    pose_writer.write(p);
+    if (++poses == 100) {  // 1 s on, the refused one long delivered: the same corrected
+      traj.trajectory_id = 9;
+      ++corners[0].index;
+      traj_writer.write(traj);
+    }
+  });
+  auto limit = exec.add_timer(strand, 30'000'000'000, [&] { exec.stop(); });
+  exec.set_active(strand, true);
+  exec.spin();
+  EXPECT_FALSE(bad_seen);
+  EXPECT_TRUE(good_following);
+}

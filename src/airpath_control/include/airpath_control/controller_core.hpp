@@ -49,6 +49,24 @@ class TrajectoryRef {
   std::vector<TrajectorySample> samples_;
 };
 
+/// One piece of a trajectory between planned corners (planning::TrajectoryCorner): from the
+/// sample after a corner (at rest, the outgoing heading) to the next corner's sample (at rest,
+/// the incoming heading), or from the start / to the end. Every piece but one that starts at
+/// the trajectory's first sample is re-based to s = 0 and t = 0, so each law follows a piece as
+/// a whole trajectory and never looks past its corner.
+struct PathSegment {
+  TrajectoryRef ref;
+  double s0_m = 0.0;  ///< arc length of the piece's start along the whole trajectory
+};
+
+/// The trajectory 'samples' cut at 'corners' (none: one piece, the samples unchanged). Throws
+/// std::invalid_argument for samples TrajectoryRef refuses, and for corners whose indices do not
+/// increase, whose index + 1 is not a sample, or whose two samples differ in place or arc length
+/// (more than 1 micrometre). A piece of zero length (two corners in a row) is left out: its turn
+/// joins the next corner's, and a turn at the very end is not driven.
+std::vector<PathSegment> split_at_corners(std::vector<TrajectorySample> samples,
+                                          std::span<const planning::TrajectoryCorner> corners);
+
 /// The trajectory re-timed within what the robot can do: the planned speed where it can, less
 /// where the wheel speed |v| + |w| h, the yaw rate (times 'margin') or the yaw acceleration from
 /// the changing curvature (v^2 |dkappa/ds| <= margin alpha_max / 2) would exceed the limits,

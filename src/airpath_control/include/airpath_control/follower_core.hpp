@@ -93,6 +93,10 @@ struct FollowerSettings {
 /// dead time predicted over is estimated online (LatencyEstimator). No progress of the measured
 /// pose along the path for stall_timeout_s: STOPPED ("stalled: ..."). A new gesture while
 /// driving: the trajectory is dropped and the robot brakes to rest, IDLE ("new gesture").
+/// Planned corners: the path is followed piece by piece (split_at_corners()); at each corner
+/// the robot stops at the corner point (the goal logic of the end), turns in place to the next
+/// piece's heading (the turn of the start, whatever align_heading_rad, also for seed_arc) and
+/// goes on, FOLLOWING with the reason "corner K of N" meanwhile; the stall clock waits.
 class FollowerCore {
  public:
   /// Throws std::invalid_argument if 'settings' do not validate.
@@ -102,10 +106,14 @@ class FollowerCore {
   static constexpr double kStallProgressM = 0.005;
 
   /// Starts following 'samples' (`map`) at once; throws std::invalid_argument for a trajectory
-  /// that cannot be followed (the follower is left as it was). 'stroke_id': the gesture it was
-  /// planned from, if known (on_gesture() of that stroke then leaves it alone).
+  /// that cannot be followed, or corners that do not fit it (split_at_corners(); the follower
+  /// is left as it was). 'stroke_id': the gesture it was planned from, if known (on_gesture()
+  /// of that stroke then leaves it alone). 'corners': planned stops with a turn in place
+  /// (empty: one smooth path); their turn_rad and turn_s are the plan's, the follower turns to
+  /// the next piece's first heading at its own rate.
   void set_trajectory(std::vector<TrajectorySample> samples, uint32_t trajectory_id,
-                      std::optional<uint32_t> stroke_id = std::nullopt);
+                      std::optional<uint32_t> stroke_id = std::nullopt,
+                      std::vector<planning::TrajectoryCorner> corners = {});
   /// A finished gesture 'stroke_id' (path mode): a new stroke while a trajectory is being
   /// driven (FOLLOWING, or IDLE waiting for poses) drops that trajectory and brakes to rest
   /// within the limits, IDLE ("new gesture"); the planner anchors the new path at the rest
@@ -127,7 +135,12 @@ class FollowerCore {
   FollowerState state() const noexcept { return state_; }
   const std::string& reason() const noexcept { return reason_; }
   uint32_t trajectory_id() const noexcept { return trajectory_id_; }
+  /// Arc length reached along the whole trajectory (across its corners).
   double progress_m() const noexcept { return progress_m_; }
+  /// Corners of the current trajectory the follower stops at (pieces - 1), and how many of
+  /// them it has passed (stopped at and turned).
+  size_t corner_count() const noexcept { return segments_.empty() ? 0 : segments_.size() - 1; }
+  size_t corners_passed() const noexcept { return segment_; }
   /// Distance from the newest pose to the trajectory's end (or, following, to the target).
   double goal_distance_m() const noexcept { return goal_distance_m_; }
   /// Increments on every change of state or reason.
@@ -155,10 +168,15 @@ class FollowerCore {
   bool goal_reached(int64_t now_ns) const;
   /// How far ahead the pose is predicted: latency plus wheel lag.
   int64_t horizon_ns() const;
+  /// The piece of the trajectory being followed.
+  const TrajectoryRef& ref() const noexcept { return segments_[segment_].ref; }
+  /// The reason while following: "corner K of N" while stopping and turning at a corner.
+  std::string following_reason() const;
 
   FollowerSettings settings_;
   std::unique_ptr<Controller> controller_;
-  std::optional<TrajectoryRef> ref_;
+  std::vector<PathSegment> segments_;  ///< the trajectory's pieces (empty: none)
+  size_t segment_ = 0;                 ///< the piece being followed
   CommandLimiter limiter_;
   MotionPredictor predictor_;
   std::optional<LatencyEstimator> estimator_;
@@ -173,7 +191,7 @@ class FollowerCore {
   bool braking_ = false;       ///< braking to rest after a new gesture (no trajectory)
   bool started_ = false;       ///< the controller has started on the current trajectory
   bool aligning_ = false;      ///< turning in place to the path's first heading
-  bool stopping_ = false;      ///< ramping down at the goal
+  bool stopping_ = false;      ///< ramping down at the goal (or at the piece's corner)
   std::string finish_reason_;  ///< why FINISHED ("goal not reached"), empty at the goal
   bool safety_ = false;        ///< a safety input is set
   std::optional<Pose2> pose_;

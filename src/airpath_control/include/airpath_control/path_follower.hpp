@@ -102,8 +102,10 @@ class PathFollower : public core::Component {
       a("goal_tolerance_m", goal_tolerance_m, "m", "stop when the resting point is this close");
       a("goal_timeout_s", goal_timeout_s, "s", "at the path's end this long: finish anyway");
       a("align_heading_rad", align_heading_rad, "rad",
-        "50 Hz laws: turn in place first when the heading is this far off the path (0: never)");
-      a("align_w_max_rad_s", align_w_max_rad_s, "rad/s", "yaw rate of that turn");
+        "50 Hz laws: turn in place first when the heading is this far off the path (0: never; "
+        "planned corners are always turned)");
+      a("align_w_max_rad_s", align_w_max_rad_s, "rad/s", "yaw rate of that turn and of the "
+        "turns at planned corners");
       a("dead_reckoning_max_s", dead_reckoning_max_s, "s",
         "poses from odometry alone this long: controlled stop until mocap returns (0: never)");
       a("pose_jump_m", pose_jump_m, "m",

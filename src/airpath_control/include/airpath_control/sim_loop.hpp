@@ -60,6 +60,13 @@ struct TickRecord {
   FollowerState state = FollowerState::kIdle;
 };
 
+/// A change of the follower's state or reason, as seen after a 1 ms step of the loop.
+struct ChangeRecord {
+  double t_s = 0.0;
+  FollowerState state = FollowerState::kIdle;
+  std::string reason;
+};
+
 /// The follower core at its tick rate, the DriverCore encoding its commands into BaseControl
 /// bytes exactly as the driver component does, the SimKobukiCore receiving them and answering
 /// with feedback packets, and ground truth sampled like mocap back into the follower (directly
@@ -88,6 +95,8 @@ class ClosedLoop {
   void set_target(std::function<std::optional<Vec2>(double)> f) { target_ = std::move(f); }
 
   const std::vector<TickRecord>& ticks() const noexcept { return ticks_; }
+  /// Every change of state or reason since the loop started, in order.
+  const std::vector<ChangeRecord>& changes() const noexcept { return changes_; }
   /// Ground truth (x, y) at every mocap sample since the loop started.
   const std::vector<Vec2>& trace() const noexcept { return trace_; }
   /// Times of trace(), s.
@@ -120,6 +129,8 @@ class ClosedLoop {
   std::optional<mocap::PoseFilter> filter_;
   std::vector<uint8_t> tx_;
   std::vector<TickRecord> ticks_;
+  std::vector<ChangeRecord> changes_;
+  uint64_t seen_changes_ = 0;
   std::vector<Vec2> trace_;
   std::vector<double> trace_t_;
   std::vector<double> trace_yaw_;
@@ -131,6 +142,22 @@ std::vector<TrajectorySample> make_trajectory(std::span<const Vec2> points,
                                               const planning::TrajectoryLimits& limits,
                                               double spacing_m = 0.005);
 
+/// A trajectory with planned corners, in the layout of airpath::msg::Trajectory.
+struct CorneredTrajectory {
+  std::vector<TrajectorySample> samples;
+  std::vector<planning::TrajectoryCorner> corners;
+};
+
+/// Legs joined at planned corners: each leg make_trajectory() through its points (rest to
+/// rest), each leg starting at the point where the one before ends. At a joint, the last sample
+/// of one leg is the corner (v = 0, the incoming heading) and the first of the next the same
+/// place and arc length with the outgoing heading, later by a rest-to-rest turn in place at
+/// curvature_margin w_max and the firmware's 3.5 rad/s^2. Throws std::invalid_argument for no
+/// legs, or a leg that does not start where the one before ends.
+CorneredTrajectory make_cornered_trajectory(std::span<const std::vector<Vec2>> legs,
+                                            const planning::TrajectoryLimits& limits,
+                                            double spacing_m = 0.005);
+
 /// The result of following one trajectory from rest at its start.
 struct PathRun {
   /// Ground truth to the planned curve, from the start until the robot is at rest after the end
@@ -141,6 +168,8 @@ struct PathRun {
   FollowerState state = FollowerState::kIdle;
   std::string reason;
   std::vector<TickRecord> ticks;  ///< the commands sent while following
+  /// The follower's changes of state or reason from the trajectory on (t_s from its start).
+  std::vector<ChangeRecord> changes;
   double planned_duration_s = 0.0;
   /// Ground truth at the mocap samples from the trajectory's start to rest: time from the
   /// start (s), position and heading (`map`).
@@ -150,9 +179,12 @@ struct PathRun {
 };
 
 /// Follows 'trajectory' from rest at its first sample with 'follower' in a ClosedLoop built from
-/// 'loop' (its robot pose is replaced), and measures the run; 'max_s' bounds it.
+/// 'loop' (its robot pose is replaced), and measures the run; 'max_s' bounds it. 'corners': the
+/// trajectory's planned stops (FollowerCore::set_trajectory()); the deviation is to the whole
+/// curve, corners included.
 PathRun run_path(const FollowerSettings& follower, LoopSettings loop,
-                 const std::vector<TrajectorySample>& trajectory, double max_s = 120.0);
+                 const std::vector<TrajectorySample>& trajectory, double max_s = 120.0,
+                 std::span<const planning::TrajectoryCorner> corners = {});
 
 }  // namespace airpath::control::sim
 
