@@ -39,11 +39,22 @@ FollowerUpdate update_of(const msg::FollowerStatus& m) {
   return u;
 }
 
-std::vector<PlannedSample> planned_of(const msg::Trajectory& t) {
+// The samples of 't' with its corners marked; 'bad_corners' counts the corners whose index is
+// not a sample of it (left out).
+std::vector<PlannedSample> planned_of(const msg::Trajectory& t, size_t& bad_corners) {
   std::vector<PlannedSample> out(t.points._length);
   for (uint32_t i = 0; i < t.points._length; ++i) {
     const msg::TrajectoryPoint& p = t.points._buffer[i];
     out[i] = {p.s_m, p.t_s, p.x_m, p.y_m, p.yaw_rad, p.kappa_1_m, p.v_m_s};
+  }
+  bad_corners = 0;
+  for (uint32_t i = 0; i < t.corners._length; ++i) {
+    const uint32_t index = t.corners._buffer[i].index;
+    if (index < out.size()) {
+      out[index].corner = true;
+    } else {
+      ++bad_corners;
+    }
   }
   return out;
 }
@@ -80,7 +91,14 @@ void Evaluator::configure(core::Context& ctx) {
   recorder_.emplace(config_.actual_source);
   trajectory_reader_ = ctx.create_reader<msg::Trajectory>(
     "plan/trajectory", "latched", [this](const msg::Trajectory& t, const dds_sample_info_t&) {
-      recorder_->on_trajectory(t.trajectory_id, planned_of(t));
+      size_t bad_corners = 0;
+      std::vector<PlannedSample> planned = planned_of(t, bad_corners);
+      if (bad_corners > 0) {
+        ctx_->log().warn("trajectory {}: {} corner(s) with an index beyond its {} points left out",
+                         t.trajectory_id, bad_corners, planned.size());
+      }
+      recorder_->on_trajectory(t.trajectory_id, std::move(planned),
+                               plan_fidelity(t.fidelity_rms_mm, t.fidelity_max_mm));
     });
   status_reader_ = ctx.create_reader<msg::FollowerStatus>(
     "control/status", "state", [this](const msg::FollowerStatus& s, const dds_sample_info_t&) {

@@ -168,6 +168,22 @@ std::optional<std::pair<double, double>> motion_span(const std::vector<ActualSam
 
 }  // namespace
 
+PlanFidelity plan_fidelity(double rms_mm, double max_mm) {
+  const bool known = std::isfinite(rms_mm) && std::isfinite(max_mm) && rms_mm >= 0.0 &&
+                     max_mm >= 0.0 && (rms_mm > 0.0 || max_mm > 0.0);
+  return known ? PlanFidelity{rms_mm, max_mm} : PlanFidelity{};
+}
+
+std::vector<Vec2> corner_points(const std::vector<PlannedSample>& planned) {
+  std::vector<Vec2> points;
+  for (const PlannedSample& p : planned) {
+    if (p.corner) {
+      points.push_back({p.x_m, p.y_m});
+    }
+  }
+  return points;
+}
+
 std::vector<Vec2> planned_points(const RunData& run) {
   std::vector<Vec2> points;
   points.reserve(run.planned.size());
@@ -263,6 +279,25 @@ PathMetrics path_metrics(const std::vector<PlannedSample>& planned_samples,
   if (!moving_points.empty()) {
     m.moving_rms_mm = planning::deviation(planned, moving_points).rms_m * kMmPerM;
   }
+  // The error at the corners apart from that on the segments between them.
+  const std::vector<Vec2> corners = corner_points(planned_samples);
+  std::vector<Vec2> on_segments;
+  std::vector<Vec2> at_corners;
+  for (const Vec2& p : actual) {
+    const bool near = std::any_of(corners.begin(), corners.end(),
+                                  [&](Vec2 c) { return norm(p - c) <= kCornerRadiusM; });
+    (near ? at_corners : on_segments).push_back(p);
+  }
+  if (at_corners.empty()) {
+    m.segment_rms_mm = m.rms_mm;
+  } else {
+    if (!on_segments.empty()) {
+      m.segment_rms_mm = planning::deviation(planned, on_segments).rms_m * kMmPerM;
+    }
+    const planning::Deviation corner = planning::deviation(planned, at_corners);
+    m.corner_rms_mm = corner.rms_m * kMmPerM;
+    m.corner_max_mm = corner.max_m * kMmPerM;
+  }
   m.completion = curve.length_m() > 0.0 ? std::min(1.0, progress_m / curve.length_m()) : 1.0;
   const double planned_s = planned_samples.back().t_s - planned_samples.front().t_s;
   if (motion && timed && planned_s > 0.0) {
@@ -296,6 +331,9 @@ Report evaluate(const RunData& run, const EvalSettings& settings) {
     }
   }
   r.actual_source = run.actual_source;
+  r.corners = static_cast<size_t>(std::count_if(run.planned.begin(), run.planned.end(),
+                                                [](const PlannedSample& p) { return p.corner; }));
+  r.fidelity = run.fidelity;
   if (!run.measured.empty()) {
     r.measured = path_metrics(run.planned, run.measured, run.start_ns != 0);
   }
@@ -332,6 +370,12 @@ std::string report_json(const Report& r) {
   j["actual_source"] = r.actual_source;
   put_progress(j, r);
   j["goal_tolerance_mm"] = r.goal_tolerance_mm;
+  j["corners"] = r.corners;
+  j["segment_rms_mm"] = optional_json(r.segment_rms_mm);
+  j["corner_rms_mm"] = optional_json(r.corner_rms_mm);
+  j["corner_max_mm"] = optional_json(r.corner_max_mm);
+  j["fidelity_rms_mm"] = optional_json(r.fidelity.rms_mm);
+  j["fidelity_max_mm"] = optional_json(r.fidelity.max_mm);
   if (r.measured) {
     const PathMetrics& m = *r.measured;
     nlohmann::ordered_json measured;
@@ -351,6 +395,17 @@ std::string report_json(const Report& r) {
 std::string report_summary(const Report& r) {
   // Figures that need the samples' times are left out without them (offline CSVs).
   std::string rest = "rms " + fixed(r.rms_mm, 3) + " mm, max " + fixed(r.max_mm, 3) + " mm";
+  if (r.corners > 0) {
+    rest += " (" + std::to_string(r.corners) + (r.corners == 1 ? " corner" : " corners");
+    if (r.segment_rms_mm) {
+      rest += ", segments rms " + fixed(*r.segment_rms_mm, 3) + " mm";
+    }
+    if (r.corner_rms_mm && r.corner_max_mm) {
+      rest += ", at corners rms " + fixed(*r.corner_rms_mm, 3) + " mm, max " +
+              fixed(*r.corner_max_mm, 3) + " mm";
+    }
+    rest += ")";
+  }
   if (r.tracking_rms_mm) {
     rest += ", tracking " + fixed(*r.tracking_rms_mm, 3) + " mm";
   }

@@ -30,11 +30,14 @@ const cv::Scalar kBlack(0, 0, 0);
 const cv::Scalar kGrid(225, 225, 225);
 const cv::Scalar kRed(0, 0, 255);    // BGR
 const cv::Scalar kBlue(255, 0, 0);
+const cv::Scalar kGreen(0, 150, 0);  // the corner marks
 constexpr int kFont = cv::FONT_HERSHEY_SIMPLEX;
 constexpr double kLabelScale = 0.45;
 constexpr double kTitleScale = 0.6;
 constexpr int kPlannedThicknessPx = 4;
 constexpr int kActualThicknessPx = 2;
+constexpr int kCornerMarkPx = 14;  // diamond at each corner, over both paths
+constexpr int kCornerMarkThicknessPx = 2;
 
 // Smallest of 1, 2, 5 x 10^k that is at least 'at_least'.
 double nice_step(double at_least) {
@@ -124,11 +127,17 @@ void draw_axes(cv::Mat& img, const PlotFrame& f) {
   turned.copyTo(img(cv::Rect(8, row0, turned.cols, turned.rows)));
 }
 
-// The legend goes into the corner of the plot area that hides the fewest points.
+void draw_corner_mark(cv::Mat& img, cv::Point at) {
+  cv::drawMarker(img, at, kGreen, cv::MARKER_DIAMOND, kCornerMarkPx, kCornerMarkThicknessPx,
+                 cv::LINE_AA);
+}
+
+// The legend goes into the corner of the plot area that hides the fewest points; it has a
+// third row for the corner marks when there are corners.
 void draw_legend(cv::Mat& img, const PlotFrame& f, std::span<const Vec2> planned,
-                 std::span<const Vec2> actual) {
+                 std::span<const Vec2> actual, bool with_corners) {
   const int w = 130;
-  const int h = 52;
+  const int h = with_corners ? 72 : 52;
   const int inset = 10;
   const int left = PlotFrame::kLeftPx + inset;
   const int right = PlotFrame::kWidthPx - PlotFrame::kRightPx - inset - w;
@@ -162,6 +171,11 @@ void draw_legend(cv::Mat& img, const PlotFrame& f, std::span<const Vec2> planned
   cv::line(img, {x0, row2}, {x1, row2}, kBlue, kActualThicknessPx, cv::LINE_AA);
   put_text(img, "planned", {x1 + 10, row1}, 0.5, 0.0, true);
   put_text(img, "actual", {x1 + 10, row2}, 0.5, 0.0, true);
+  if (with_corners) {
+    const int row3 = best.y + 57;
+    draw_corner_mark(img, {(x0 + x1) / 2, row3});
+    put_text(img, "corner", {x1 + 10, row3}, 0.5, 0.0, true);
+  }
 }
 
 }  // namespace
@@ -234,7 +248,13 @@ void write_plot(const std::filesystem::path& path, const RunData& run, const Rep
   draw_axes(img, frame);
   draw_series(img, frame, planned, kRed, kPlannedThicknessPx);
   draw_series(img, frame, actual, kBlue, kActualThicknessPx);
-  draw_legend(img, frame, planned, actual);
+  const std::vector<Vec2> corners = corner_points(run.planned);
+  for (const Vec2& c : corners) {
+    const Vec2 px = frame.to_pixel(c);
+    draw_corner_mark(img, {static_cast<int>(std::lround(px.x)),
+                           static_cast<int>(std::lround(px.y))});
+  }
+  draw_legend(img, frame, planned, actual, !corners.empty());
   // A long title (an unfinished run's) is drawn smaller rather than cut off.
   const std::string text = plot_title(report);
   int baseline = 0;

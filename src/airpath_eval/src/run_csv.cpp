@@ -20,11 +20,13 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 /// Rows of a CSV file with a header, as doubles in the order of 'columns'. The first
 /// 'required' columns must be present and finite; the others may be absent or empty (NaN).
+/// Messages name the first 'listed' columns (all by default).
 class NamedTable {
  public:
   NamedTable(std::istream& in, std::string source, std::vector<std::string_view> columns,
-             size_t required)
-  : in_(in), source_(std::move(source)), columns_(std::move(columns)), required_(required) {}
+             size_t required, size_t listed = std::numeric_limits<size_t>::max())
+  : in_(in), source_(std::move(source)), columns_(std::move(columns)), required_(required),
+    listed_(std::min(listed, columns_.size())) {}
 
   /// Calls row(values) for each data row; throws CsvError.
   template <class F>
@@ -64,14 +66,15 @@ class NamedTable {
     }
   }
 
- private:
+  /// The error "SOURCE:LINE: what" at the current line.
   CsvError fail(const std::string& what) const {
     return CsvError(source_ + ":" + std::to_string(std::max(line_no_, 1)) + ": " + what);
   }
 
+ private:
   std::string names() const {
     std::string out;
-    for (size_t c = 0; c < columns_.size(); ++c) {
+    for (size_t c = 0; c < listed_; ++c) {
       out += (c > 0 ? "," : "") + std::string(columns_[c]);
     }
     return out + "; " + std::string(columns_[0]) + " and " + std::string(columns_[1]) +
@@ -120,6 +123,7 @@ class NamedTable {
   std::string source_;
   std::vector<std::string_view> columns_;
   size_t required_;
+  size_t listed_;
   int line_no_ = 0;
   size_t field_count_ = 0;
   std::vector<std::optional<size_t>> index_;
@@ -128,11 +132,18 @@ class NamedTable {
 }  // namespace
 
 void write_planned_csv(std::ostream& out, const std::vector<PlannedSample>& samples) {
-  out << kPlannedHeader << '\n';
+  // A plan without corners is written exactly as before there were corners.
+  const bool corners = std::any_of(samples.begin(), samples.end(),
+                                   [](const PlannedSample& p) { return p.corner; });
+  out << kPlannedHeader << (corners ? std::string(",") + kCornerColumn : "") << '\n';
   for (const PlannedSample& p : samples) {
     out << format_double(p.s_m) << ',' << format_double(p.t_s) << ',' << format_double(p.x_m)
         << ',' << format_double(p.y_m) << ',' << format_double(p.yaw_rad) << ','
-        << format_double(p.kappa_1_m) << ',' << format_double(p.v_m_s) << '\n';
+        << format_double(p.kappa_1_m) << ',' << format_double(p.v_m_s);
+    if (corners) {
+      out << ',' << (p.corner ? '1' : '0');
+    }
+    out << '\n';
   }
 }
 
@@ -147,20 +158,27 @@ void write_actual_csv(std::ostream& out, const std::vector<ActualSample>& sample
 std::vector<PlannedSample> read_planned_csv(std::istream& in, const std::string& source) {
   std::vector<PlannedSample> out;
   bool chord_s = false;
-  NamedTable(in, source, {"x_m", "y_m", "s_m", "t_s", "yaw_rad", "kappa_1_m", "v_m_s"}, 2)
-    .read([&](const std::vector<double>& v) {
-      PlannedSample p{v[2], v[3], v[0], v[1], v[4], v[5], v[6]};
-      if (out.empty()) {
-        chord_s = std::isnan(p.s_m);
-      }
-      if (chord_s) {
-        // No s_m column (or an empty one): the arc length along the samples.
-        p.s_m = out.empty() ? 0.0
-                            : out.back().s_m + std::hypot(p.x_m - out.back().x_m,
-                                                          p.y_m - out.back().y_m);
-      }
-      out.push_back(p);
-    });
+  // The corner flag (last) is a run folder's detail: not named in the messages about the header.
+  const std::vector<std::string_view> columns{"x_m",     "y_m",       "s_m",   "t_s",
+                                              "yaw_rad", "kappa_1_m", "v_m_s", kCornerColumn};
+  NamedTable table(in, source, columns, 2, columns.size() - 1);
+  table.read([&](const std::vector<double>& v) {
+    if (!std::isnan(v[7]) && v[7] != 0.0 && v[7] != 1.0) {
+      throw table.fail(std::string(kCornerColumn) + " is '" + format_double(v[7]) +
+                       "'; expected 0, 1 or empty");
+    }
+    PlannedSample p{v[2], v[3], v[0], v[1], v[4], v[5], v[6], v[7] == 1.0};
+    if (out.empty()) {
+      chord_s = std::isnan(p.s_m);
+    }
+    if (chord_s) {
+      // No s_m column (or an empty one): the arc length along the samples.
+      p.s_m = out.empty() ? 0.0
+                          : out.back().s_m + std::hypot(p.x_m - out.back().x_m,
+                                                        p.y_m - out.back().y_m);
+    }
+    out.push_back(p);
+  });
   return out;
 }
 

@@ -8,12 +8,15 @@ namespace airpath::eval {
 
 RunRecorder::RunRecorder(std::string actual_source) : actual_source_(std::move(actual_source)) {}
 
-void RunRecorder::on_trajectory(uint32_t trajectory_id, std::vector<PlannedSample> planned) {
+void RunRecorder::on_trajectory(uint32_t trajectory_id, std::vector<PlannedSample> planned,
+                                PlanFidelity fidelity) {
   latest_trajectory_id_ = trajectory_id;
   latest_planned_ = std::move(planned);
+  latest_fidelity_ = fidelity;
   // The latched trajectory may reach a late evaluator after the follower's FOLLOWING status.
   if (run_ && run_->trajectory_id == trajectory_id) {
     run_->planned = latest_planned_;
+    run_->fidelity = latest_fidelity_;
   }
 }
 
@@ -43,6 +46,7 @@ RunRecorder::StatusEffect RunRecorder::on_status(const FollowerUpdate& u) {
     run.start_ns = u.stamp_ns;
     if (latest_trajectory_id_ == u.trajectory_id) {
       run.planned = latest_planned_;
+      run.fidelity = latest_fidelity_;
     }
     run_ = std::move(run);
     effect.started = true;

@@ -130,6 +130,33 @@ TEST_F(EvalCli, accepts_files_without_the_time_or_heading_columns) {
   EXPECT_NEAR(j["heading_rms_deg"].get<double>(), 0.0, 1e-12);
 }
 
+// A run folder's files with a corner give the same corner and segment figures offline; the
+// plan's fidelity is not in the files (null).
+TEST_F(EvalCli, reports_the_corners_of_a_run_folder_from_its_files) {
+  airpath::eval::RunData data;
+  data.planned = airpath::eval::test::corner_plan();
+  data.actual = airpath::eval::test::corner_run();
+  data.fidelity = airpath::eval::plan_fidelity(1.25, 3.5);
+  const fs::path dir = tmp_.path() / "run";
+  airpath::eval::write_run_folder(dir, data, airpath::eval::evaluate(data));
+  const auto folder = nlohmann::json::parse(slurp(dir / "report.json"));
+  ASSERT_EQ(run("--planned " + (dir / "planned.csv").string() + " --actual " +
+                (dir / "actual.csv").string()), 0) << err_;
+  const auto j = nlohmann::json::parse(out_);
+  EXPECT_EQ(j["corners"].get<int>(), 1);
+  EXPECT_NEAR(j["segment_rms_mm"].get<double>(), 0.0, 1e-9);
+  EXPECT_NEAR(j["corner_rms_mm"].get<double>(), 2.0, 1e-9);
+  EXPECT_NEAR(j["corner_max_mm"].get<double>(), 2.0, 1e-9);
+  for (const char* key : {"rms_mm", "corners", "segment_rms_mm", "corner_rms_mm",
+                          "corner_max_mm"}) {
+    EXPECT_EQ(j[key], folder[key]) << key;
+  }
+  EXPECT_EQ(folder["fidelity_rms_mm"].get<double>(), 1.25);
+  EXPECT_EQ(folder["fidelity_max_mm"].get<double>(), 3.5);
+  EXPECT_TRUE(j["fidelity_rms_mm"].is_null());
+  EXPECT_TRUE(j["fidelity_max_mm"].is_null());
+}
+
 // --report writes the same JSON as stdout; --plot writes the figure.
 TEST_F(EvalCli, writes_the_report_and_the_plot_when_asked) {
   write_line_files();

@@ -17,6 +17,8 @@ using airpath::eval::evaluate;
 using airpath::eval::Report;
 using airpath::eval::report_json;
 using airpath::eval::RunData;
+using airpath::eval::test::corner_plan;
+using airpath::eval::test::corner_run;
 using airpath::eval::test::offset_run;
 using airpath::eval::test::slurp;
 using airpath::eval::test::straight_plan;
@@ -133,7 +135,8 @@ TEST(ReportJson, lists_the_fields_in_a_stable_order) {
     "rms_mm", "max_mm", "mean_mm", "duration_s", "path_length_m", "actual_length_m",
     "goal_error_mm", "samples", "controller", "settings", "trajectory_id", "finished", "reason",
     "actual_source", "tracking_rms_mm", "heading_rms_deg", "moving_rms_mm", "completion",
-    "time_ratio", "goal_tolerance_mm"};
+    "time_ratio", "goal_tolerance_mm", "corners", "segment_rms_mm", "corner_rms_mm",
+    "corner_max_mm", "fidelity_rms_mm", "fidelity_max_mm"};
   EXPECT_EQ(keys, expected);
   EXPECT_NEAR(j["rms_mm"].get<double>(), 3.0, 1e-9);
   EXPECT_TRUE(j["duration_s"].is_null());
@@ -146,6 +149,12 @@ TEST(ReportJson, lists_the_fields_in_a_stable_order) {
   EXPECT_NEAR(j["completion"].get<double>(), 0.9, 1e-9);  // x reaches 0.9 of the 1 m line
   EXPECT_NEAR(j["goal_tolerance_mm"].get<double>(), 10.0, 1e-12);
   EXPECT_FALSE(j.contains("measured"));  // one source recorded
+  // No corners: every sample is on the one segment; the plan carried no fidelity.
+  EXPECT_EQ(j["corners"].get<int>(), 0);
+  EXPECT_EQ(j["segment_rms_mm"].get<double>(), j["rms_mm"].get<double>());
+  for (const char* key : {"corner_rms_mm", "corner_max_mm", "fidelity_rms_mm", "fidelity_max_mm"}) {
+    EXPECT_TRUE(j[key].is_null()) << key << ": " << j[key];
+  }
   EXPECT_EQ(j["samples"].get<int>(), 81);
   EXPECT_EQ(j["trajectory_id"].get<int>(), 4);
   std::vector<std::string> setting_keys;
@@ -534,4 +543,102 @@ TEST(RunScore, the_summary_leaves_out_the_figures_without_times) {
   EXPECT_FALSE(r.tracking_rms_mm || r.duration_s || r.heading_rms_deg);
   EXPECT_EQ(airpath::eval::report_summary(r),
             "trajectory 0 () finished: rms 3.000 mm, max 3.000 mm, 81 samples, completion 0.900");
+}
+
+// A run on the plan except 2 mm off within kCornerRadiusM of its one corner: the segments
+// score 0, the corner 2 mm, and the overall RMS is the corner's share of it.
+TEST(CornerScore, separates_the_error_at_a_corner_from_the_segments) {
+  RunData run;
+  run.planned = corner_plan();
+  run.actual = corner_run();
+  run.fidelity = airpath::eval::plan_fidelity(1.25, 3.5);
+  const Report r = evaluate(run);
+  EXPECT_EQ(r.corners, 1u);
+  ASSERT_EQ(r.samples, 99u);
+  EXPECT_NEAR(r.rms_mm, std::sqrt(5.0 * 4.0 / 99.0), 1e-9);
+  EXPECT_NEAR(r.max_mm, 2.0, 1e-9);
+  ASSERT_TRUE(r.segment_rms_mm && r.corner_rms_mm && r.corner_max_mm);
+  EXPECT_NEAR(*r.segment_rms_mm, 0.0, 1e-9);
+  EXPECT_NEAR(*r.corner_rms_mm, 2.0, 1e-9);
+  EXPECT_NEAR(*r.corner_max_mm, 2.0, 1e-9);
+  EXPECT_NEAR(r.completion, 1.0, 1e-9);  // through the corner's duplicated sample to the end
+  const auto j = nlohmann::json::parse(report_json(r));
+  EXPECT_EQ(j["corners"].get<int>(), 1);
+  EXPECT_NEAR(j["segment_rms_mm"].get<double>(), 0.0, 1e-9);
+  EXPECT_NEAR(j["corner_rms_mm"].get<double>(), 2.0, 1e-9);
+  EXPECT_NEAR(j["corner_max_mm"].get<double>(), 2.0, 1e-9);
+  EXPECT_EQ(j["fidelity_rms_mm"].get<double>(), 1.25);
+  EXPECT_EQ(j["fidelity_max_mm"].get<double>(), 3.5);
+  const std::string line = airpath::eval::report_summary(r);
+  EXPECT_NE(line.find("max 2.000 mm (1 corner, segments rms 0.000 mm, at corners rms 2.000 mm, "
+                      "max 2.000 mm)"), std::string::npos) << line;
+
+  // The same plan without its corner flag: one segment, no corner figures.
+  for (airpath::eval::PlannedSample& p : run.planned) {
+    p.corner = false;
+  }
+  const Report smooth = evaluate(run);
+  EXPECT_EQ(smooth.corners, 0u);
+  ASSERT_TRUE(smooth.segment_rms_mm);
+  EXPECT_EQ(*smooth.segment_rms_mm, smooth.rms_mm);
+  EXPECT_FALSE(smooth.corner_rms_mm || smooth.corner_max_mm);
+  EXPECT_EQ(airpath::eval::report_summary(smooth).find("corner"), std::string::npos);
+}
+
+// Samples only near the corner: no segment figure, the corner's; the measured pose gets its own.
+TEST(CornerScore, a_run_only_at_the_corner_has_no_segment_rms) {
+  RunData run;
+  run.planned = corner_plan();
+  run.actual = corner_run();
+  run.actual.erase(run.actual.begin() + 52, run.actual.end());  // up to (0.502, 0.02)
+  run.actual.erase(run.actual.begin(), run.actual.begin() + 47);  // from (0.48, -0.002)
+  run.measured = corner_run();
+  const Report r = evaluate(run);
+  ASSERT_EQ(r.samples, 5u);
+  EXPECT_FALSE(r.segment_rms_mm);
+  ASSERT_TRUE(r.corner_rms_mm && r.corner_max_mm);
+  EXPECT_NEAR(*r.corner_rms_mm, 2.0, 1e-9);
+  ASSERT_TRUE(r.measured && r.measured->segment_rms_mm && r.measured->corner_rms_mm);
+  EXPECT_NEAR(*r.measured->segment_rms_mm, 0.0, 1e-9);
+  EXPECT_NEAR(*r.measured->corner_rms_mm, 2.0, 1e-9);
+  const auto j = nlohmann::json::parse(report_json(r));
+  EXPECT_TRUE(j["segment_rms_mm"].is_null());
+  EXPECT_FALSE(j["measured"].contains("segment_rms_mm"));  // the top level's figures only
+}
+
+// The plan's fidelity is known only when the planner measured it: zeros (a planner that does
+// not) and non-finite or negative values are none.
+TEST(PlanFidelity, is_none_unless_the_planner_measured_it) {
+  using airpath::eval::plan_fidelity;
+  const auto known = plan_fidelity(0.8, 2.5);
+  ASSERT_TRUE(known.rms_mm && known.max_mm);
+  EXPECT_EQ(*known.rms_mm, 0.8);
+  EXPECT_EQ(*known.max_mm, 2.5);
+  EXPECT_TRUE(plan_fidelity(0.0, 0.4).max_mm);  // the rms rounds to 0 on a near-exact fit
+  for (const auto& [rms, max] : std::vector<std::pair<double, double>>{
+         {0.0, 0.0}, {std::nan(""), 1.0}, {1.0, std::nan("")}, {-1.0, 2.0}, {1.0, INFINITY}}) {
+    const auto f = plan_fidelity(rms, max);
+    EXPECT_FALSE(f.rms_mm || f.max_mm) << rms << ", " << max;
+  }
+}
+
+// planned.csv of a plan with corners has a last column 'corner' (1 at each corner) that reads
+// back; the report from the read-back files is the same.
+TEST(RunFolder, keeps_the_corners_in_planned_csv) {
+  const TempDir tmp("corner_folder");
+  RunData run;
+  run.planned = corner_plan();
+  run.actual = corner_run();
+  airpath::eval::write_run_folder(tmp.path(), run, evaluate(run));
+  const std::string text = slurp(tmp.path() / "planned.csv");
+  EXPECT_EQ(text.substr(0, text.find('\n')), "s_m,t_s,x_m,y_m,yaw_rad,kappa_1_m,v_m_s,corner");
+  std::ifstream in(tmp.path() / "planned.csv");
+  RunData back;
+  back.planned = airpath::eval::read_planned_csv(in, "planned.csv");
+  ASSERT_EQ(back.planned.size(), run.planned.size());
+  for (size_t i = 0; i < run.planned.size(); ++i) {
+    EXPECT_EQ(back.planned[i].corner, i == 100) << i;
+  }
+  back.actual = run.actual;
+  EXPECT_EQ(report_json(evaluate(back)), report_json(evaluate(run)));
 }

@@ -30,6 +30,8 @@ constexpr double kOffsetM = 0.004;
 constexpr double kMeasuredOffsetM = -0.002;  // robot/pose, the follower's estimate
 constexpr int kPoses = 50;
 constexpr int kAtGoal = 6;
+constexpr double kFidelityRmsMm = 1.5;
+constexpr double kFidelityMaxMm = 4.0;
 
 // A host with one evaluator on a thread; exit_code() waits for it to stop by itself.
 class EvaluatorHost {
@@ -70,11 +72,13 @@ class EvaluatorHost {
 // Plays a follower: trajectory 9 along x (1 m, 5 mm steps), FOLLOWING, kPoses ground-truth
 // poses kOffsetM beside it from x = 0.1 m to its end (the last kAtGoal at rest there) at 50 Hz
 // (each with a robot/pose
-// kMeasuredOffsetM beside it), then 'end' (or nothing when 'end' is IDLE).
+// kMeasuredOffsetM beside it), then 'end' (or nothing when 'end' is IDLE). 'with_corner': the
+// trajectory has a corner at sample 100 (x = 0.5 m) and its fidelity (kFidelity*).
 class FakeFollower {
  public:
-  FakeFollower()
-  : participant_(kDomain),
+  explicit FakeFollower(bool with_corner = false)
+  : with_corner_(with_corner),
+    participant_(kDomain),
     exec_(participant_, clock_, 1),
     strand_(exec_.create_strand("test")),
     trajectory_(participant_, "plan/trajectory", airpath::core::qos_profile("latched"), &clock_),
@@ -134,6 +138,14 @@ class FakeFollower {
     t.points._buffer = points_.data();
     t.points._length = t.points._maximum = static_cast<uint32_t>(points_.size());
     t.points._release = false;
+    msg::TrajectoryCorner corner{100, 0.0, 0.0};
+    if (with_corner_) {
+      t.corners._buffer = &corner;
+      t.corners._length = t.corners._maximum = 1;
+      t.corners._release = false;
+      t.fidelity_rms_mm = kFidelityRmsMm;
+      t.fidelity_max_mm = kFidelityMaxMm;
+    }
     trajectory_.write(t);
   }
 
@@ -169,6 +181,7 @@ class FakeFollower {
     measured_.write(p);
   }
 
+  bool with_corner_;
   airpath::core::Clock clock_;
   Participant participant_;
   Executor exec_;
@@ -196,7 +209,7 @@ TEST(EvaluatorHost, writes_the_run_folder_and_exits_0_when_the_follower_finishes
   const TempDir tmp("host_finished");
   const auto dir = tmp.path() / "run";
   EvaluatorHost host("{record_dir: '" + dir.string() + "', settle_s: 0.2, exit_when_done: true}");
-  FakeFollower follower;
+  FakeFollower follower(true);
   follower.run(msg::FollowerState::airpath_msg_FOLLOWER_FINISHED, "");
   ASSERT_EQ(host.exit_code(std::chrono::seconds(60)), 0) << "no shutdown request with code 0";
   const auto r = report_in(dir);
@@ -236,6 +249,16 @@ TEST(EvaluatorHost, writes_the_run_folder_and_exits_0_when_the_follower_finishes
   EXPECT_GT(measured, kPoses / 2);
   EXPECT_LE(measured, kPoses);
   EXPECT_EQ(data_rows(dir / "measured.csv"), static_cast<size_t>(measured));
+  // The plan's corner and fidelity from the message. The poses are 20 mm apart along x, so
+  // two or three lie within kCornerRadiusM of the corner, all kOffsetM beside the path.
+  EXPECT_EQ(r["corners"].get<int>(), 1);
+  EXPECT_NEAR(r["corner_rms_mm"].get<double>(), kOffsetM * 1000.0, 1e-6);
+  EXPECT_NEAR(r["segment_rms_mm"].get<double>(), kOffsetM * 1000.0, 1e-6);
+  EXPECT_EQ(r["fidelity_rms_mm"].get<double>(), kFidelityRmsMm);
+  EXPECT_EQ(r["fidelity_max_mm"].get<double>(), kFidelityMaxMm);
+  const std::string planned = slurp(dir / "planned.csv");
+  EXPECT_EQ(planned.substr(0, planned.find('\n')),
+            "s_m,t_s,x_m,y_m,yaw_rad,kappa_1_m,v_m_s,corner");
 }
 
 // STOPPED on a fault (no settle time): not finished, the follower's reason, exit code 1.
@@ -250,6 +273,10 @@ TEST(EvaluatorHost, reports_a_stop_and_exits_1) {
   EXPECT_EQ(r["finished"], false);
   EXPECT_EQ(r["reason"], "bumper");
   EXPECT_NEAR(r["rms_mm"].get<double>(), kOffsetM * 1000.0, 1e-6);
+  // A plan without corners and with fidelity 0 (not measured): no corner figures, null.
+  EXPECT_EQ(r["corners"].get<int>(), 0);
+  EXPECT_TRUE(r["corner_rms_mm"].is_null());
+  EXPECT_TRUE(r["fidelity_rms_mm"].is_null());
 }
 
 // No end within timeout_s: a report that says so, exit code 1.

@@ -14,6 +14,8 @@
 using airpath::eval::PlotFrame;
 using airpath::eval::RunData;
 using airpath::eval::Vec2;
+using airpath::eval::test::corner_plan;
+using airpath::eval::test::corner_run;
 using airpath::eval::test::offset_run;
 using airpath::eval::test::straight_plan;
 using airpath::eval::test::TempDir;
@@ -22,6 +24,19 @@ namespace {
 
 bool is_red(const cv::Vec3b& bgr) { return bgr[2] > 200 && bgr[1] < 90 && bgr[0] < 90; }
 bool is_blue(const cv::Vec3b& bgr) { return bgr[0] > 200 && bgr[1] < 90 && bgr[2] < 90; }
+bool is_green(const cv::Vec3b& bgr) { return bgr[1] > 100 && bgr[0] < 90 && bgr[2] < 90; }
+
+// Green pixels of 'img' in the square of half side 'half_px' around 'centre'.
+int green_around(const cv::Mat& img, Vec2 centre, int half_px) {
+  int n = 0;
+  for (int dy = -half_px; dy <= half_px; ++dy) {
+    for (int dx = -half_px; dx <= half_px; ++dx) {
+      n += is_green(img.at<cv::Vec3b>(static_cast<int>(std::lround(centre.y)) + dy,
+                                      static_cast<int>(std::lround(centre.x)) + dx)) ? 1 : 0;
+    }
+  }
+  return n;
+}
 
 cv::Vec3b at(const cv::Mat& img, Vec2 px) {
   return img.at<cv::Vec3b>(static_cast<int>(std::lround(px.y)),
@@ -202,4 +217,45 @@ TEST(WritePlot, fits_a_long_title_into_the_image) {
   EXPECT_GT(cv::countNonZero(dark), 300);
   EXPECT_EQ(cv::countNonZero(dark(cv::Rect(0, 0, 8, 35))), 0);
   EXPECT_EQ(cv::countNonZero(dark(cv::Rect(PlotFrame::kWidthPx - 8, 0, 8, 35))), 0);
+}
+
+// Each corner of the plan gets a green diamond (14 px) over both paths, and the legend a row
+// for it; a plan without corners has no green anywhere.
+TEST(WritePlot, marks_each_corner_with_a_green_diamond) {
+  const TempDir tmp("plot_corner");
+  RunData run;
+  run.planned = corner_plan();
+  run.actual = corner_run();
+  run.planned[50].corner = true;  // a second corner, halfway along the first leg
+  const cv::Mat img = plot(run, tmp);
+  const PlotFrame f = airpath::eval::plot_frame(airpath::eval::planned_points(run),
+                                                airpath::eval::actual_points(run));
+  for (const Vec2 c : {Vec2{0.5, 0.0}, Vec2{0.25, 0.0}}) {
+    const Vec2 px = f.to_pixel(c);
+    EXPECT_GT(green_around(img, px, 8), 20) << c.x;
+    EXPECT_EQ(green_around(img, px, 2), 0) << "a diamond's outline, not a blob: " << c.x;
+  }
+  // Away from the corners along the path: no mark.
+  EXPECT_EQ(green_around(img, f.to_pixel({0.5, 0.25}), 8), 0);
+  // The legend (in the empty top left of the L) shows the mark too.
+  const cv::Mat legend = img(cv::Rect(PlotFrame::kLeftPx, PlotFrame::kTopPx, 160, 100));
+  int legend_green = 0;
+  for (int y = 0; y < legend.rows; ++y) {
+    for (int x = 0; x < legend.cols; ++x) {
+      legend_green += is_green(legend.at<cv::Vec3b>(y, x)) ? 1 : 0;
+    }
+  }
+  EXPECT_GT(legend_green, 20);
+
+  for (auto& p : run.planned) {
+    p.corner = false;
+  }
+  const cv::Mat smooth = plot(run, tmp);
+  int green = 0;
+  for (int y = 0; y < smooth.rows; ++y) {
+    for (int x = 0; x < smooth.cols; ++x) {
+      green += is_green(smooth.at<cv::Vec3b>(y, x)) ? 1 : 0;
+    }
+  }
+  EXPECT_EQ(green, 0);
 }

@@ -130,3 +130,40 @@ TEST(WriteCsv, round_trips_doubles_exactly) {
   EXPECT_EQ(actual_back[0].x_m, 0.1 + 0.2);
   EXPECT_EQ(actual_back[0].y_m, 1.0 / 3.0);
 }
+
+// The optional 'corner' column marks the corners: 1 is one, 0 or empty is not; any other value
+// is an error with its line. It is not named in the messages about the header.
+TEST(ReadPlannedCsv, reads_the_corner_flags) {
+  std::istringstream in("x_m,y_m,corner\n0,0,0\n1,0,1\n1,0,\n1,1,0\n");
+  const auto p = read_planned_csv(in, "P.csv");
+  ASSERT_EQ(p.size(), 4u);
+  EXPECT_FALSE(p[0].corner);
+  EXPECT_TRUE(p[1].corner);
+  EXPECT_FALSE(p[2].corner);
+  EXPECT_FALSE(p[3].corner);
+  std::istringstream plain("x_m,y_m\n0,0\n1,0\n");
+  for (const auto& sample : read_planned_csv(plain, "P.csv")) {
+    EXPECT_FALSE(sample.corner);
+  }
+  EXPECT_EQ(planned_error("x_m,y_m,corner\n0,0,0\n1,0,2\n"),
+            "P.csv:3: corner is '2'; expected 0, 1 or empty");
+  EXPECT_EQ(planned_error("x_m,y_m,corner\n0,0,yes\n"),
+            "P.csv:2: 'yes' is not a number (column corner)");
+}
+
+// With a corner, planned.csv gets the column 'corner' last, 1 at the corner; without, it is
+// written as it always was (WriteCsv.round_trips_doubles_exactly).
+TEST(WriteCsv, writes_the_corner_column_only_for_a_plan_with_corners) {
+  std::vector<airpath::eval::PlannedSample> planned{{0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0},
+                                                    {1.0, 5.0, 1.0, 0.0, 0.0, 0.0, 0.0, true},
+                                                    {1.0, 6.0, 1.0, 0.0, 1.5, 0.0, 0.0}};
+  std::stringstream p;
+  airpath::eval::write_planned_csv(p, planned);
+  EXPECT_EQ(p.str(), "s_m,t_s,x_m,y_m,yaw_rad,kappa_1_m,v_m_s,corner\n0,0,0,0,0,0,0,0\n"
+                     "1,5,1,0,0,0,0,1\n1,6,1,0,1.5,0,0,0\n");
+  const auto back = read_planned_csv(p, "mem");
+  ASSERT_EQ(back.size(), 3u);
+  EXPECT_FALSE(back[0].corner);
+  EXPECT_TRUE(back[1].corner);
+  EXPECT_EQ(back[2].yaw_rad, 1.5);
+}

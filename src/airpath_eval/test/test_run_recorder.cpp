@@ -113,6 +113,28 @@ TEST(RunRecorder, takes_the_plan_of_its_own_trajectory_whenever_it_arrives) {
   EXPECT_EQ(run->planned.size(), 401u);  // 2 m every 5 mm
 }
 
+// The plan's fidelity goes with its samples into the run, whether it comes before FOLLOWING
+// or after; a plan without one leaves it unknown.
+TEST(RunRecorder, takes_the_fidelity_with_the_plan) {
+  RunRecorder r("ground_truth");
+  r.on_trajectory(1, straight_plan(), {0.5, 1.5});
+  r.on_status(status(State::kFollowing, 1, kStart));
+  auto run = r.close();
+  ASSERT_TRUE(run && run->fidelity.rms_mm && run->fidelity.max_mm);
+  EXPECT_EQ(*run->fidelity.rms_mm, 0.5);
+  EXPECT_EQ(*run->fidelity.max_mm, 1.5);
+  r.on_status(status(State::kFollowing, 2, kStart));
+  r.on_trajectory(2, straight_plan(), {0.25, 0.75});  // late, latched
+  r.on_trajectory(3, straight_plan());                // the next plan: not this run's
+  run = r.close();
+  ASSERT_TRUE(run && run->fidelity.max_mm);
+  EXPECT_EQ(*run->fidelity.max_mm, 0.75);
+  r.on_status(status(State::kFollowing, 3, kStart));
+  run = r.close();
+  ASSERT_TRUE(run);
+  EXPECT_FALSE(run->fidelity.rms_mm || run->fidelity.max_mm);
+}
+
 // FOLLOWING for a new trajectory closes the one still settling; ends without a run, and
 // statuses of trajectory 0 (follow mode), are ignored.
 TEST(RunRecorder, closes_the_previous_run_when_the_next_one_starts) {

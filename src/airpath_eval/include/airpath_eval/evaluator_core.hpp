@@ -25,6 +25,10 @@ struct PlannedSample {
   double yaw_rad = 0.0;    ///< path heading, counter-clockwise from +x
   double kappa_1_m = 0.0;  ///< signed curvature, left turn positive
   double v_m_s = 0.0;      ///< planned speed
+  /// A planned stop with a turn in place (msg::Trajectory corners[].index): the robot comes to
+  /// rest here with the incoming heading; the next sample is the same place with the outgoing
+  /// one.
+  bool corner = false;
 };
 
 /// One pose of the robot's base_link in map during the run.
@@ -39,6 +43,18 @@ struct ActualSample {
 /// Controller parameters as the follower reported them, in its order.
 using Settings = std::vector<std::pair<std::string, std::string>>;
 
+/// How far the planned path lies from the drawn points mapped to the floor, as the planner
+/// reported it (msg::Trajectory fidelity_rms_mm, fidelity_max_mm); none when the plan carried
+/// none.
+struct PlanFidelity {
+  std::optional<double> rms_mm;
+  std::optional<double> max_mm;
+};
+
+/// The PlanFidelity of a Trajectory message's two fields: none unless both are finite and not
+/// negative and at least one is positive (a planner that does not measure it leaves both 0).
+PlanFidelity plan_fidelity(double rms_mm, double max_mm);
+
 /// Everything recorded about one run of the follower over one trajectory.
 struct RunData {
   uint32_t trajectory_id = 0;
@@ -49,7 +65,8 @@ struct RunData {
   int64_t end_ns = 0;             ///< clock stamp of FINISHED/STOPPED or the timeout (0: unknown)
   std::optional<bool> finished;   ///< true: FINISHED; false: STOPPED or timed out; none: unknown
   std::string reason;             ///< why it did not finish ("bumper", "timeout", ...)
-  std::vector<PlannedSample> planned;
+  std::vector<PlannedSample> planned;  ///< with PlannedSample::corner set at the plan's corners
+  PlanFidelity fidelity;               ///< of the plan
   std::vector<ActualSample> actual;
   /// The follower's own pose (robot/pose) recorded beside a ground-truth 'actual', same time
   /// base; empty when only one source was recorded (hardware, offline).
@@ -71,6 +88,12 @@ inline constexpr double kMovingRateRadPerS = 0.001;  ///< |w| >= 1 mrad/s
 /// that the projection cannot jump to another part of the curve that passes close by (a loop's
 /// start and end, the other branch of a crossing), m.
 inline constexpr double kProgressWindowM = 0.1;
+/// An actual sample this close to a corner's planned position (or closer) counts as at the
+/// corner (corner_rms_mm, corner_max_mm), farther from every corner as on a segment
+/// (segment_rms_mm), m. The robot brakes into a corner and turns in place there: the error it
+/// makes there (overshoot, the body swinging while it turns) stays within a few cm, while a
+/// segment's error is measured everywhere else.
+inline constexpr double kCornerRadiusM = 0.03;
 
 /// The figures of one driven path against the plan: report.json's top level for the actual
 /// path, its 'measured' object for the follower's own pose.
@@ -95,6 +118,13 @@ struct PathMetrics {
   /// From the first motion to rest at the end (or the last sample) over the planned duration;
   /// none without times, without motion or without a planned duration.
   std::optional<double> time_ratio;
+  /// rms_mm over the samples farther than kCornerRadiusM from every corner (all samples for a
+  /// plan without corners); none if every sample is at a corner.
+  std::optional<double> segment_rms_mm;
+  /// rms_mm and max_mm over the samples within kCornerRadiusM of a corner; none without
+  /// corners or without a sample near one.
+  std::optional<double> corner_rms_mm;
+  std::optional<double> corner_max_mm;
 };
 
 /// The figures of a run (report.json): the actual path's PathMetrics and the run's facts.
@@ -114,6 +144,8 @@ struct Report : PathMetrics {
   std::string actual_source;
   double goal_tolerance_mm = 0.0;  ///< EvalSettings::goal_tolerance_m used for 'finished'
   std::optional<PathMetrics> measured;  ///< of RunData::measured, when it was recorded
+  size_t corners = 0;                   ///< corners of the plan (planned stops with a turn)
+  PlanFidelity fidelity;                ///< RunData::fidelity
 };
 
 /// Report::reason of a run the follower FINISHED without a reason, but away from the goal.
@@ -146,6 +178,8 @@ std::string report_summary(const Report& report);
 /// The planned and actual positions of 'run' (map, m).
 std::vector<Vec2> planned_points(const RunData& run);
 std::vector<Vec2> actual_points(const RunData& run);
+/// The planned positions of the corners (the samples with PlannedSample::corner; map, m).
+std::vector<Vec2> corner_points(const std::vector<PlannedSample>& planned);
 
 /// The files of a run folder.
 inline constexpr const char* kPlannedCsv = "planned.csv";

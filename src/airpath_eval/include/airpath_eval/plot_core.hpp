@@ -46,7 +46,8 @@ PlotFrame plot_frame(std::span<const Vec2> planned_m, std::span<const Vec2> actu
 std::string plot_title(const Report& report);
 
 /// Writes plot.png of 'run' to 'path': white background, grid, axes in mm with numeric labels,
-/// the planned path in red (4 px) under the actual path in blue (2 px), a legend, and the
+/// the planned path in red (4 px) under the actual path in blue (2 px), a green diamond
+/// (14 px) over both at each corner of the plan (PlannedSample::corner), a legend, and the
 /// title of plot_title() (smaller if it would not fit). Throws std::runtime_error naming
 /// 'path' if it cannot be written.
 void write_plot(const std::filesystem::path& path, const RunData& run, const Report& report);

@@ -31,7 +31,8 @@ struct FollowerUpdate {
 /// owner closes the run when the settle time is over (close()), or when it times out or shuts
 /// down first (abort()). FOLLOWING for another trajectory closes the run at once.
 /// Repeated FOLLOWING for T, statuses of trajectory 0 and ends without a run are ignored.
-/// The planned samples are those of the newest trajectory T seen, before or after FOLLOWING.
+/// The planned samples (and the plan's fidelity) are those of the newest trajectory T seen,
+/// before or after FOLLOWING.
 /// Plain class, no clock: the stamps come with the calls.
 class RunRecorder {
  public:
@@ -45,8 +46,9 @@ class RunRecorder {
   /// 'actual_source' goes into every run ("ground_truth" or "pose").
   explicit RunRecorder(std::string actual_source);
 
-  /// A trajectory from the planner (map frame).
-  void on_trajectory(uint32_t trajectory_id, std::vector<PlannedSample> planned);
+  /// A trajectory from the planner (map frame; corners marked) and its fidelity.
+  void on_trajectory(uint32_t trajectory_id, std::vector<PlannedSample> planned,
+                     PlanFidelity fidelity = {});
   /// A follower status.
   StatusEffect on_status(const FollowerUpdate& update);
   /// A pose of the robot; ignored outside a run, before the run's start or if not finite.
@@ -78,6 +80,7 @@ class RunRecorder {
   uint32_t latest_trajectory_id_ = 0;
   uint32_t closed_trajectory_id_ = 0;  ///< the last run closed: its FOLLOWING repeats are stale
   std::vector<PlannedSample> latest_planned_;
+  PlanFidelity latest_fidelity_;
   std::optional<RunData> run_;
 };
 
