@@ -63,7 +63,7 @@ include(CTest)
 if(BUILD_TESTING)
   find_package(GTest REQUIRED)
   set(units colour_table blob_detector_core gesture_path synthetic_scene gesture_segmenter_core
-    frame_source detect_cli load_vision video_roundtrip pipeline)
+    frame_source detect_cli load_vision video_roundtrip pipeline corpus_stroke)
   foreach(unit IN LISTS units)
     add_executable(test_${unit} test/test_${unit}.cpp)
     target_link_libraries(test_${unit} airpath_vision GTest::gtest_main)
@@ -72,6 +72,9 @@ if(BUILD_TESTING)
     airpath_test_environment(test_${unit})
   endforeach()
   target_compile_definitions(test_detect_cli PRIVATE DETECT_EXE="$<TARGET_FILE:airpath-detect>")
+  # A stroke of airpath_planning's corpus, read from its source folder (no build dependency).
+  target_compile_definitions(test_corpus_stroke PRIVATE
+    AIRPATH_CORPUS_CSV="${CMAKE_CURRENT_SOURCE_DIR}/../airpath_planning/strokes/digit_2.csv")
   set_tests_properties(test_video_roundtrip test_pipeline PROPERTIES LABELS system)
   # Completes and prints its table; timings are reported, never asserted.
   add_test(NAME bench_detect_smoke COMMAND ${CMAKE_COMMAND} -DBENCH=$<TARGET_FILE:bench_detect>
