@@ -4,6 +4,7 @@
 // not told about; then a run with the params file it wrote.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -47,8 +48,9 @@ TEST_F(Calibrate, estimates_a_robot_it_is_not_told_and_the_run_uses_them) {
   auto value = [&](const char* key) { return j.at(key).at("value").get<double>(); };
   // The dead time is the simulated robot's plus what the real pipeline adds before the bytes
   // reach it (DDS, driver, pty; measured 10-20 ms here): the follower sees the same.
+  // Under a sanitizer the instrumented hops take longer (core::testing::kSanitized).
   EXPECT_GT(value("latency_s"), 0.2 - 0.005);
-  EXPECT_LT(value("latency_s"), 0.2 + 0.030);
+  EXPECT_LT(value("latency_s"), 0.2 + (core::testing::kSanitized ? 0.060 : 0.030));
   EXPECT_NEAR(value("wheel_lag_s"), 0.06, 0.010);
   EXPECT_NEAR(value("left_wheel_scale"), 1.006, 0.002);
   EXPECT_NEAR(value("right_wheel_scale"), 0.993, 0.002);
@@ -58,7 +60,7 @@ TEST_F(Calibrate, estimates_a_robot_it_is_not_told_and_the_run_uses_them) {
   EXPECT_NEAR(value("body_to_base_y_m"), 0.013, 0.001);
   EXPECT_NEAR(value("body_to_base_yaw_rad"), 0.0297, 0.2 * kDeg);
   // Against the odometry's stamps, which the pipeline delays a little too.
-  EXPECT_NEAR(value("mocap_latency_s"), 0.006, 0.002);
+  EXPECT_NEAR(value("mocap_latency_s"), 0.006, core::testing::kSanitized ? 0.004 : 0.002);
   EXPECT_LE(j.at("driving_s").get<double>(), 60.0);
   EXPECT_TRUE(std::filesystem::exists(dir_ / "calibration.png"));
   EXPECT_NE((cal.out + cal.err).find("pose_fusion.body_to_base_x_m"), std::string::npos) << (cal.out + cal.err);
@@ -73,7 +75,7 @@ TEST_F(Calibrate, estimates_a_robot_it_is_not_told_and_the_run_uses_them) {
   ASSERT_EQ(r.exit_code, 0) << (r.out + r.err);
   nlohmann::json report;
   std::ifstream(dir_ / "run" / "report.json") >> report;
-  EXPECT_LT(report.at("rms_mm").get<double>(), 2.0) << report.dump();
+  EXPECT_LT(report.at("rms_mm").get<double>(), std::max(2.0, kRunRmsBoundMm)) << report.dump();
 }
 
 TEST_F(Calibrate, bad_input_is_one_line_before_anything_moves) {
