@@ -19,6 +19,7 @@ goal_tolerance_m: 0.002
 goal_timeout_s: 10.0
 align_heading_rad: 0.05       # 50 Hz laws turn in place first when the heading is further off (0: never; planned corners always turn)
 align_w_max_rad_s: 1.5
+corner_w_max_rad_s: 2.5132741228718345  # 0.8 pi: the planner's turn in place at a corner
 dead_reckoning_max_s: 1.0     # odometry-only poses this long: controlled stop until mocap returns (0: never)
 pose_jump_m: 0.1              # a pose this far from where the commands should have taken the robot: STOPPED (0: off)
 pose_jump_rad: 0.5            # the same for the heading (0: off)
@@ -34,7 +35,8 @@ lookahead_m: 0.04             # pure_pursuit
 pp_speed_m_s: 0.3
 pp_min_radius_m: 0.4
 pp_min_speed_m_s: 0.05
-approach_dist_m: 0.3
+pp_plan_speed: true           # pure_pursuit: no faster than the plan at the carrot, instead of the approach scaling
+approach_dist_m: 0.3          # pp_plan_speed false: approach scaling over this
 approach_min_speed_m_s: 0.02
 a_lat_max_m_s2: 0.5
 curvature_margin: 0.8

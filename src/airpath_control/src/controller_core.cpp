@@ -419,12 +419,19 @@ class PurePursuit final : public Controller {
       v = std::min(v, p_.curvature_margin * limits_.w_max_rad_s / k_path);
       v = std::min(v, std::sqrt(p_.a_lat_max_m_s2 / k_path));
     }
+    // pp_plan_speed: no faster than the plan at the carrot, whose profile holds the robot's
+    // limits everywhere (the angular acceleration v^2 dkappa/ds too, which the carrot's
+    // curvature does not see) and brakes to rest at the end and at each corner, so it replaces
+    // the approach scaling (which slowed every corner of the corpus over its last 0.3 m).
+    if (p_.pp_plan_speed) {
+      v = std::min(v, std::max(ref_->at_s(std::min(sc, length)).v_m_s, p_.pp_min_speed_m_s));
+    }
     // Approach scaling (RPP: Euclidean distance to the end over approach_dist, floored), and
     // a speed from which the base can brake to rest before the end.
     const TrajectorySample& g = ref_->goal();
     const double remaining = std::max(0.0, length - s_m_);
     const double d_goal = std::hypot(g.x_m - q.x_m, g.y_m - q.y_m);
-    if (remaining < p_.approach_dist_m) {
+    if (remaining < p_.approach_dist_m && !p_.pp_plan_speed) {
       v = std::min(v, std::max(v * d_goal / p_.approach_dist_m, p_.approach_min_speed_m_s));
     }
     v = std::min(v, std::max(std::sqrt(2.0 * limits_.accel.linear_decel_m_s2 * remaining) * 0.8,
@@ -444,6 +451,7 @@ class PurePursuit final : public Controller {
             {"pp_speed_m_s", number_text(p_.pp_speed_m_s)},
             {"pp_min_radius_m", number_text(p_.pp_min_radius_m)},
             {"pp_min_speed_m_s", number_text(p_.pp_min_speed_m_s)},
+            {"pp_plan_speed", p_.pp_plan_speed ? "true" : "false"},
             {"approach_dist_m", number_text(p_.approach_dist_m)},
             {"approach_min_speed_m_s", number_text(p_.approach_min_speed_m_s)},
             {"a_lat_max_m_s2", number_text(p_.a_lat_max_m_s2)},

@@ -52,6 +52,7 @@ void FollowerSettings::validate() const {
     throw std::invalid_argument("latency_s + wheel_lag_s must be at most 0.8 s");
   }
   positive(align_w_max_rad_s, "align_w_max_rad_s");
+  positive(corner_w_max_rad_s, "corner_w_max_rad_s");
   non_negative(dead_reckoning_max_s, "dead_reckoning_max_s");
   non_negative(pose_jump_m, "pose_jump_m");
   non_negative(pose_jump_rad, "pose_jump_rad");
@@ -110,6 +111,7 @@ Settings FollowerCore::settings() const {
                {"pose_timeout_s", number_text(s.pose_timeout_s)},
                {"goal_tolerance_m", number_text(s.goal_tolerance_m)},
                {"align_heading_rad", number_text(s.align_heading_rad)},
+               {"corner_w_max_rad_s", number_text(s.corner_w_max_rad_s)},
                {"dead_reckoning_max_s", number_text(s.dead_reckoning_max_s)},
                {"pose_jump_m", number_text(s.pose_jump_m)},
                {"pose_jump_rad", number_text(s.pose_jump_rad)},
@@ -367,9 +369,13 @@ std::optional<Twist> FollowerCore::align_tick(double dt_s) {
     return std::nullopt;
   }
   // Proportional on the predicted heading, never faster than braking at half the firmware's
-  // yaw deceleration can stop within the remaining angle.
-  const double alpha = 0.5 * settings_.limits.accel.angular_decel_rad_s2;
-  const double w = std::min({settings_.align_w_max_rad_s, kGain1S * std::abs(error),
+  // yaw deceleration can stop within the remaining angle. A planned corner with prediction:
+  // the plan's rate, braking at 2/3 of it and a stiffer gain near the heading.
+  const bool corner = segment_ > 0 && settings_.predict && controller_->uses_prediction();
+  const double alpha =
+    (corner ? 2.0 / 3.0 : 0.5) * settings_.limits.accel.angular_decel_rad_s2;
+  const double w = std::min({corner ? settings_.corner_w_max_rad_s : settings_.align_w_max_rad_s,
+                             (corner ? kCornerTurnGain1S : kGain1S) * std::abs(error),
                              std::sqrt(2.0 * alpha * std::abs(error))});
   return limiter_.step({0.0, std::copysign(w, error)}, dt_s);
 }
@@ -433,7 +439,13 @@ Twist FollowerCore::path_tick(int64_t now_ns, double dt_s) {
       } else {
         stall_s_ += dt_s;
       }
-      if (stall_s_ > settings_.stall_timeout_s) {
+      // A planned slow stretch is no stall: the clock allows what the plan itself takes for
+      // the next kStallProgressM (a plan may crawl for seconds where its curvature changes
+      // fast; 0.005 m/s over 15 mm took 3.6 s in the corpus's signature).
+      const double planned_s =
+        ref().at_s(std::min(stall_progress_m_ + kStallProgressM, ref().length_m())).t_s -
+        ref().at_s(std::min(stall_progress_m_, ref().length_m())).t_s;
+      if (stall_s_ > settings_.stall_timeout_s + planned_s) {
         char text[120];
         std::snprintf(text, sizeof text, "stalled: no progress for %g s at %.3f of %.3f m",
                       settings_.stall_timeout_s, s0_m + stall_at_m_,

@@ -54,6 +54,7 @@ FollowerSettings PathFollower::Config::settings() const {
   s.goal_timeout_s = goal_timeout_s;
   s.align_heading_rad = align_heading_rad;
   s.align_w_max_rad_s = align_w_max_rad_s;
+  s.corner_w_max_rad_s = corner_w_max_rad_s;
   s.dead_reckoning_max_s = dead_reckoning_max_s;
   s.pose_jump_m = pose_jump_m;
   s.pose_jump_rad = pose_jump_rad;
@@ -69,6 +70,7 @@ FollowerSettings PathFollower::Config::settings() const {
   p.pp_speed_m_s = pp_speed_m_s;
   p.pp_min_radius_m = pp_min_radius_m;
   p.pp_min_speed_m_s = pp_min_speed_m_s;
+  p.pp_plan_speed = pp_plan_speed;
   p.approach_dist_m = approach_dist_m;
   p.approach_min_speed_m_s = approach_min_speed_m_s;
   p.a_lat_max_m_s2 = a_lat_max_m_s2;

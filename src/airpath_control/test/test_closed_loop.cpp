@@ -345,7 +345,11 @@ TEST(ClosedLoopCorners, the_50_hz_laws_stop_at_a_planned_corner_turn_in_place_an
         w_max = std::max(w_max, r.command.w_rad_s);
       }
     }
-    EXPECT_GT(w_max, 1.0) << controller;  // turned left, at up to align_w_max_rad_s
+    // Turned left faster than the start's align_w_max_rad_s (1.5 rad/s), at the corner's rate,
+    // and stopped and turned within 1.3 times the plan's turn (1.34 s; the start's law of 3 1/s
+    // took 2.5 s).
+    EXPECT_GT(w_max, 1.6) << controller;
+    EXPECT_LE(corner_to - corner_from, 1.3 * c.corners[0].turn_s) << controller;
     std::printf("%s, right-angle corner: RMS %.3f / max %.3f mm, goal %.2f mm, stop and turn "
                 "%.2f s, run %.1f s of %.1f s planned\n", controller,
                 1e3 * run.deviation.rms_m, 1e3 * run.deviation.max_m, 1e3 * run.goal_error_m,

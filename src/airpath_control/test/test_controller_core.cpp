@@ -167,6 +167,36 @@ TEST(PurePursuit, steers_toward_the_path_and_slows_near_the_end) {
   EXPECT_TRUE(end.at_end);
 }
 
+// pp_plan_speed: pure_pursuit drives no faster than the plan at its carrot (here a plan that
+// crawls at 0.05 m/s in its middle); off, it keeps pp_speed_m_s there as before.
+TEST(PurePursuit, drives_no_faster_than_the_plan_at_its_carrot) {
+  std::vector<TrajectorySample> slow = straight(1.0);
+  for (TrajectorySample& q : slow) {
+    if (q.s_m > 0.3 && q.s_m < 0.7) {
+      q.v_m_s = std::min(q.v_m_s, 0.05);
+    }
+  }
+  const TrajectoryRef ref(slow);
+  for (const bool plan_speed : {true, false}) {
+    ControllerParams p;
+    p.pp_plan_speed = plan_speed;
+    auto c = make_controller("pure_pursuit", p, {});
+    c->start(ref);
+    ControlInput in;
+    for (double x = 0.0; x < 0.5; x += 0.01) {  // progress is tracked locally, step by step
+      in.pose = in.predicted = {x, 0.0, 0.0};
+      c->update(in);
+    }
+    in.pose = in.predicted = {0.5, 0.0, 0.0};
+    const double v = c->update(in).command.v_m_s;
+    if (plan_speed) {
+      EXPECT_NEAR(v, std::max(0.05, p.pp_min_speed_m_s), 1e-9);
+    } else {
+      EXPECT_NEAR(v, 0.3, 1e-9);  // 0.46 m from the end: no approach scaling yet
+    }
+  }
+}
+
 TEST(Retime, keeps_a_feasible_profile_and_slows_where_the_wheels_cannot_follow) {
   const auto feasible = circle(1.0, slow());
   const auto same = retime(feasible, MotionLimits{});

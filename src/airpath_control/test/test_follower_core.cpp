@@ -356,6 +356,29 @@ TEST(FollowerCore, no_progress_for_the_stall_timeout_stops_with_where_it_stalled
   }
 }
 
+// A planned crawl is no stall: the stall clock allows what the plan takes for the next 5 mm
+// (here the first 5 mm are planned to take 8 s), then stops as before.
+TEST(FollowerCore, a_planned_slow_stretch_is_not_a_stall) {
+  FollowerSettings s;
+  s.controller = "tracking";
+  s.pose_jump_m = 0.0;
+  Rig rig(s);  // wheels held: the pose never moves
+  std::vector<TrajectorySample> slow = straight();
+  for (TrajectorySample& q : slow) {
+    q.t_s += q.s_m <= 0.005 ? q.s_m / 0.005 * 8.0 : 8.0;  // 5 mm at 0.6 mm/s, then as before
+  }
+  rig.core.set_trajectory(slow, 1);
+  for (int i = 0; i < 600; ++i) {  // 12 s: 5 s + the plan's 8 s not yet over
+    rig.tick();
+  }
+  EXPECT_EQ(rig.core.state(), FollowerState::kFollowing) << rig.core.reason();
+  for (int i = 0; i < 100; ++i) {  // 2 s more
+    rig.tick();
+  }
+  EXPECT_EQ(rig.core.state(), FollowerState::kStopped);
+  EXPECT_EQ(rig.core.reason().rfind("stalled: no progress", 0), 0u) << rig.core.reason();
+}
+
 TEST(FollowerCore, a_new_gesture_brakes_to_rest_within_the_limits_and_drops_the_path) {
   FollowerSettings s;
   s.controller = "tracking";  // drives off at once, whatever the pose

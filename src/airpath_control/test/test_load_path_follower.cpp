@@ -40,7 +40,7 @@ TEST(LoadPathFollower, index_loads_the_type_and_describes_its_parameters) {
   EXPECT_EQ(f.type, kType);
   EXPECT_NO_THROW(f.validate(YAML::Node()));
   const auto params = f.describe();
-  ASSERT_EQ(params.size(), 50u);
+  ASSERT_EQ(params.size(), 52u);  // corner_w_max_rad_s and pp_plan_speed (issue 22)
   EXPECT_EQ(params[0].name, "mode");
   EXPECT_EQ(params[0].default_value, "path");
   const auto c = std::find_if(params.begin(), params.end(),

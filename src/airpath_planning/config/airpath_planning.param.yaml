@@ -12,13 +12,13 @@ fixed_y_m: 0.0
 fixed_yaw_rad: 0.0
 conditioning: true            # remove hooks, split at corners (stop, turn in place), smooth tremor (issue 22)
 corner_angle_rad: 1.0471975511965976  # a corner turns > 60 deg between the chords over corner_window_m
-corner_window_m: 0.025        # ... measured over 2.5 cm of the drawn path; corners at least this far apart
+corner_window_m: 0.05         # ... measured over 5 cm of the drawn path (shorter: tremor and noise); corners at least this far apart
 min_segment_m: 0.01           # a corner needs this much drawn path on either side
 hook_angle_rad: 2.0943951023931953    # a reversal > 120 deg within hook_length_m of an end is a hook: removed
-hook_length_m: 0.04           # 0: no hook removal
-smoothing_window_m: 0.015     # half-width of the local quadratic fit against tremor (0: none)
+hook_length_m: 0.12           # a flick is ~6 % of the glyph: 9 cm at fit_size_m 1.5 (0: no hook removal)
+smoothing_window_m: 0.1       # half-width of the local quadratic fit against tremor and noise (0: none); the camera's points are up to 7 cm apart
 smoothing_max_m: 0.002        # the smoothing moves a drawn point at most this far (fidelity target 2 mm RMS)
-knot_spacing_m: 0.008         # the smoothed points the spline passes through are this far apart (0: all)
+knot_spacing_m: 0.02          # the smoothed points the spline passes through are this far apart (0: all)
 pose_max_age_s: 0.5
 rest_v_m_s: 0.005             # anchor robot: a pose faster than this moves (the follower brakes for a new gesture): hold the stroke
 rest_w_rad_s: 0.02            # ... or turning faster than this (odometry's gyro noise: 0.05 deg/s)

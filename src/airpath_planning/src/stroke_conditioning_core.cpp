@@ -41,19 +41,29 @@ Vec2 point_at(std::span<const Vec2> points, const std::vector<double>& s, double
   return points[i - 1] + f * (points[i] - points[i - 1]);
 }
 
+// The distance of 'p' to the segment from 'a' to 'b'.
+double distance_to_segment(Vec2 p, Vec2 a, Vec2 b) {
+  const Vec2 d = b - a;
+  const double d2 = d.x * d.x + d.y * d.y;
+  const double f = d2 > 0.0 ? std::clamp(((p.x - a.x) * d.x + (p.y - a.y) * d.y) / d2, 0.0, 1.0)
+                            : 0.0;
+  return norm(p - (a + f * d));
+}
+
 // The apex of the turn found at 'i': of the points within 'half_window_m' of it, the one
-// farthest from the middle of its window's ends (the largest turn alone can be a neighbour:
-// at a reversal the turn is ~180 deg on both sides of the apex).
+// farthest from the chord between its window's ends (the largest turn alone can be a
+// neighbour: at a reversal the turn is ~180 deg on both sides of the apex). The chord, not its
+// middle: at a right angle the window's ends are as far from the middle as the corner is.
 size_t apex(std::span<const Vec2> points, const std::vector<double>& s, size_t i,
             double half_window_m) {
-  const Vec2 middle = 0.5 * (point_at(points, s, s[i] - half_window_m) +
-                             point_at(points, s, s[i] + half_window_m));
+  const Vec2 a = point_at(points, s, s[i] - half_window_m);
+  const Vec2 b = point_at(points, s, s[i] + half_window_m);
   size_t best = i;
   const auto lo = std::lower_bound(s.begin(), s.end(), s[i] - half_window_m);
   const auto hi = std::upper_bound(s.begin(), s.end(), s[i] + half_window_m);
   for (size_t j = std::max<size_t>(1, static_cast<size_t>(lo - s.begin()));
        j < std::min(points.size() - 1, static_cast<size_t>(hi - s.begin())); ++j) {
-    if (norm(points[j] - middle) > norm(points[best] - middle)) {
+    if (distance_to_segment(points[j], a, b) > distance_to_segment(points[best], a, b)) {
       best = j;
     }
   }
@@ -211,11 +221,30 @@ ConditionedStroke condition_stroke(std::span<const Vec2> floor_m,
         end_at = i;
       }
     }
+    // A hook is a flick before (after) the stroke: the next sharp turn beyond its apex is at
+    // least twice the hook's length away; else it is the first (last) tooth of a zigzag.
+    const auto lone = [&](size_t a, bool at_start) {
+      const double hook_m = at_start ? s[a] : length - s[a];
+      for (size_t i = 1; i < last; ++i) {
+        const double d = at_start ? s[i] - s[a] : s[a] - s[i];
+        if (d > settings.corner_window_m && std::abs(turn[i]) > settings.corner_angle_rad &&
+            d < 2.0 * hook_m) {
+          return false;
+        }
+      }
+      return true;
+    };
     if (start_best > settings.hook_angle_rad) {
-      first = apex(points, s, start_at, half);
+      const size_t a = apex(points, s, start_at, half);
+      if (lone(a, true)) {
+        first = a;
+      }
     }
     if (end_best > settings.hook_angle_rad) {
-      last = std::max(first + 1, apex(points, s, end_at, half));
+      const size_t a = apex(points, s, end_at, half);
+      if (lone(a, false)) {
+        last = std::max(first + 1, a);
+      }
     }
   }
   const size_t drawn_end = last + 1 < points.size() ? first_of[last + 1] : floor_m.size();

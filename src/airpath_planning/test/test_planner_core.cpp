@@ -276,9 +276,13 @@ TEST(PlannerCore, a_hook_at_the_start_is_removed_and_counted) {
 }
 
 // A smooth S has no corner, and conditioning barely touches it: the same samples within a
-// tenth of a millimetre of the plan without conditioning.
+// tenth of a millimetre of the plan without conditioning, with a smoothing over +-1.5 cm and
+// knots 8 mm apart (the defaults, +-10 cm and 2 cm for the camera's sparse points at speed,
+// move a curve this tight, 60 mm sideways over 150 mm, by up to smoothing_max_m).
 TEST(PlannerCore, a_smooth_S_has_no_corner_and_the_same_trajectory_as_without_conditioning) {
   PlannerSettings s = millimetre_settings();
+  s.conditioning.smoothing_window_m = 0.015;
+  s.conditioning.knot_spacing_m = 0.008;
   const Plan on = PlannerCore(s).plan(s_stroke(), std::nullopt);
   s.conditioning.enabled = false;
   const Plan off = PlannerCore(s).plan(s_stroke(), std::nullopt);

@@ -134,7 +134,10 @@ TEST(StrokeConditioning, repeated_points_are_one_point_and_one_point_is_an_error
   ASSERT_EQ(c.segments.size(), 1u);
   EXPECT_EQ(c.segments[0].size(), line.size());
   // Thinned out: the ends and points 8 mm (4 steps) apart, 100 mm: 13 + 1 points.
-  const ConditionedStroke thin = condition_stroke(repeated, StrokeConditioning{});
+  StrokeConditioning eight_mm;  // the thinning under test, without the smoothing's rounding
+  eight_mm.knot_spacing_m = 0.008;
+  eight_mm.smoothing_window_m = 0.0;
+  const ConditionedStroke thin = condition_stroke(repeated, eight_mm);
   EXPECT_EQ(thin.segments[0].front(), line.front());
   EXPECT_EQ(thin.segments[0].back(), line.back());
   EXPECT_EQ(thin.segments[0].size(), 13u);

@@ -169,7 +169,7 @@ TEST(StrokeCorpus, each_stroke_turns_sharply_at_its_designed_corners_and_hooks_o
   }
 }
 
-// Tests length, point count and speed: the seen stroke is as long as the glyph plus its
+// Tests length, point count and speed: the seen stroke is about as long as the glyph plus its
 // hooks (18 px each) and its tremor, but no more than 25 % longer; it takes 1.5-8 s at 30 fps
 // like a hand drawing a 300 px glyph; the hand is at most half as fast within 15 px of a
 // corner as over the whole stroke; every point keeps the synthetic ball (12 px) in the image.
@@ -178,7 +178,9 @@ TEST(StrokeCorpus, each_stroke_has_a_hand_like_length_duration_and_speed) {
   for (const CorpusStroke& s : airpath::planning::make_corpus(hand)) {
     const double hooks_px = hand.hook_length_px * static_cast<double>(s.hooks_px.size());
     const double seen = length(s.points_px);
-    EXPECT_GT(seen, s.ideal_length_px + hooks_px - 5.0) << s.name;
+    // The frames' chords cut the curves (15 px chords on the signature's 32 px loops lose
+    // about 0.1 px each), which the tremor no longer makes up: at least 99 % of it.
+    EXPECT_GT(seen, 0.99 * (s.ideal_length_px + hooks_px)) << s.name;
     EXPECT_LT(seen, 1.25 * (s.ideal_length_px + hooks_px)) << s.name;
     EXPECT_GT(s.ideal_length_px, 400.0) << s.name;
     const double duration = s.t_s.back();
@@ -229,6 +231,50 @@ TEST(StrokeCorpus, the_seed_changes_the_hand_not_the_glyph) {
       d = std::min(d, norm(p - q));
     }
     EXPECT_LT(d, 0.5) << p.x << ", " << p.y;
+  }
+}
+
+// Tests the planner on the corpus as the benchmarks plan it (plan_corpus_stroke): it stops
+// at every designed corner and nowhere else (within 2 cm on the floor), it removes every
+// designed hook and no other start or end, and the plan lies within issue 22's 2 mm RMS of
+// the drawn points.
+TEST(StrokeCorpus, the_planner_finds_the_designed_corners_and_removes_the_designed_hooks) {
+  const airpath::planning::PlannerSettings settings;
+  for (const CorpusStroke& s : airpath::planning::make_corpus()) {
+    const airpath::planning::Plan plan =
+      airpath::planning::plan_corpus_stroke(s, airpath::planning::TrajectoryLimits{});
+    // Floor point k is the kept image point k: a designed place (noise-free) on the floor is
+    // the nearest seen point's.
+    const std::vector<Vec2> kept =
+      airpath::planning::drop_jitter(s.points_px, settings.min_point_spacing_px);
+    ASSERT_EQ(kept.size(), plan.floor_points.size()) << s.name;
+    const auto on_floor = [&](Vec2 px) {
+      size_t best = 0;
+      for (size_t k = 1; k < kept.size(); ++k) {
+        if (norm(kept[k] - px) < norm(kept[best] - px)) {
+          best = k;
+        }
+      }
+      return plan.floor_points[best];
+    };
+    ASSERT_EQ(plan.corners.size(), s.corners_px.size()) << s.name;
+    for (size_t k = 0; k < plan.corners.size(); ++k) {
+      const auto& q = plan.trajectory[plan.corners[k].index];
+      EXPECT_LT(norm(Vec2{q.x_m, q.y_m} - on_floor(s.corners_px[k])), 0.02)
+        << s.name << " corner " << k;
+    }
+    const airpath::planning::ConditionedStroke c =
+      airpath::planning::condition_stroke(plan.floor_points, settings.conditioning);
+    EXPECT_EQ(c.hook_points_start > 0, s.hook_start) << s.name;
+    EXPECT_EQ(c.hook_points_end > 0, s.hook_end) << s.name;
+    size_t hook = 0;
+    if (s.hook_start) {
+      EXPECT_LT(norm(c.segments.front().front() - on_floor(s.hooks_px[hook++])), 0.02) << s.name;
+    }
+    if (s.hook_end) {
+      EXPECT_LT(norm(c.segments.back().back() - on_floor(s.hooks_px[hook])), 0.02) << s.name;
+    }
+    EXPECT_LE(plan.fidelity_rms_mm, 2.0) << s.name;
   }
 }
 

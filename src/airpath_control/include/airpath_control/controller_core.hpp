@@ -115,6 +115,10 @@ struct ControllerParams {
   double pp_speed_m_s = 0.3;             ///< desired speed
   double pp_min_radius_m = 0.4;          ///< curvature regulation: v <= v R / r_min below it
   double pp_min_speed_m_s = 0.05;        ///< floor of the curvature regulation
+  /// pure_pursuit: no faster than the plan's speed at the carrot (floored at
+  /// pp_min_speed_m_s), instead of the approach scaling; false: the approach scaling, the
+  /// plan's speeds unused (before issue 22).
+  bool pp_plan_speed = true;
   double approach_dist_m = 0.3;          ///< approach scaling within this of the end
   double approach_min_speed_m_s = 0.02;  ///< floor of the approach scaling
   double a_lat_max_m_s2 = 0.5;           ///< v <= sqrt(a_lat / |kappa|)

@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <numbers>
 #include <optional>
 #include <string>
 #include <vector>
@@ -50,6 +51,12 @@ struct FollowerSettings {
   /// first keeps the start on the curve instead of cutting a loop into it.
   double align_heading_rad = 0.05;
   double align_w_max_rad_s = 1.5;       ///< yaw rate of that turn
+  /// Yaw rate of the turn in place at a planned corner (the 50 Hz laws with prediction): the
+  /// planner's turn (curvature_margin 0.8 of pi rad/s, airpath_planning turn_in_place_s), braked
+  /// at 2/3 of the yaw braking limit (the plan's 0.8 x 3.5 rad/s^2) and proportional near the
+  /// heading at kCornerTurnGain1S. Without prediction (seed_arc, predict off) a corner is turned
+  /// as the start is (align_w_max_rad_s).
+  double corner_w_max_rad_s = 0.8 * std::numbers::pi;
   /// Path mode: poses from odometry alone (mocap lost) for longer than this: a controlled stop
   /// (braking within the limits, the reference paused, IDLE "dead reckoning") until mocap
   /// returns, when it goes on (0: drive on odometry as long as it lasts). Odometry drifts
@@ -63,8 +70,9 @@ struct FollowerSettings {
   double pose_jump_m = 0.1;
   double pose_jump_rad = 0.5;  ///< the same for the heading, rad (0: off)
   /// Path mode: FOLLOWING (and not yet at the path's end) without progress of the measured
-  /// pose along the path of more than kStallProgressM for this long: STOPPED ("stalled: no
-  /// progress for N s at M of L m"), so that no run ends in a spin (0: off).
+  /// pose along the path of more than kStallProgressM for this long (plus the time the plan
+  /// itself takes for those kStallProgressM: a planned crawl is no stall): STOPPED ("stalled:
+  /// no progress for N s at M of L m"), so that no run ends in a spin (0: off).
   double stall_timeout_s = 5.0;
   MotionLimits limits;
   ControllerParams params;
@@ -104,6 +112,9 @@ class FollowerCore {
 
   /// Progress along the path that counts as progress for stall_timeout_s, m.
   static constexpr double kStallProgressM = 0.005;
+  /// Gain of a corner's turn near the heading, 1/s (the start's turn: 3 1/s, which took 2.5 s
+  /// for 90 deg against the plan's 1.5 s; on the predicted heading the dead time is covered).
+  static constexpr double kCornerTurnGain1S = 8.0;
 
   /// Starts following 'samples' (`map`) at once; throws std::invalid_argument for a trajectory
   /// that cannot be followed, or corners that do not fit it (split_at_corners(); the follower

@@ -47,6 +47,7 @@ class PathFollower : public core::Component {
     double goal_timeout_s = FollowerSettings{}.goal_timeout_s;
     double align_heading_rad = FollowerSettings{}.align_heading_rad;
     double align_w_max_rad_s = FollowerSettings{}.align_w_max_rad_s;
+    double corner_w_max_rad_s = FollowerSettings{}.corner_w_max_rad_s;
     double dead_reckoning_max_s = FollowerSettings{}.dead_reckoning_max_s;
     double pose_jump_m = FollowerSettings{}.pose_jump_m;
     double pose_jump_rad = FollowerSettings{}.pose_jump_rad;
@@ -62,6 +63,7 @@ class PathFollower : public core::Component {
     double pp_speed_m_s = ControllerParams{}.pp_speed_m_s;
     double pp_min_radius_m = ControllerParams{}.pp_min_radius_m;
     double pp_min_speed_m_s = ControllerParams{}.pp_min_speed_m_s;
+    bool pp_plan_speed = ControllerParams{}.pp_plan_speed;
     double approach_dist_m = ControllerParams{}.approach_dist_m;
     double approach_min_speed_m_s = ControllerParams{}.approach_min_speed_m_s;
     double a_lat_max_m_s2 = ControllerParams{}.a_lat_max_m_s2;
@@ -104,8 +106,10 @@ class PathFollower : public core::Component {
       a("align_heading_rad", align_heading_rad, "rad",
         "50 Hz laws: turn in place first when the heading is this far off the path (0: never; "
         "planned corners are always turned)");
-      a("align_w_max_rad_s", align_w_max_rad_s, "rad/s", "yaw rate of that turn and of the "
-        "turns at planned corners");
+      a("align_w_max_rad_s", align_w_max_rad_s, "rad/s", "yaw rate of that turn (and of the "
+        "turns at planned corners without prediction)");
+      a("corner_w_max_rad_s", corner_w_max_rad_s, "rad/s", "yaw rate of the turns in place at "
+        "planned corners (50 Hz laws with prediction; the planner's 0.8 pi)");
       a("dead_reckoning_max_s", dead_reckoning_max_s, "s",
         "poses from odometry alone this long: controlled stop until mocap returns (0: never)");
       a("pose_jump_m", pose_jump_m, "m",
@@ -125,7 +129,10 @@ class PathFollower : public core::Component {
       a("pp_speed_m_s", pp_speed_m_s, "m/s", "pure_pursuit: desired speed");
       a("pp_min_radius_m", pp_min_radius_m, "m", "pure_pursuit: slow down below this radius");
       a("pp_min_speed_m_s", pp_min_speed_m_s, "m/s", "pure_pursuit: floor of that slow-down");
-      a("approach_dist_m", approach_dist_m, "m", "pure_pursuit: approach scaling distance");
+      a("pp_plan_speed", pp_plan_speed, "", "pure_pursuit: no faster than the plan's speed at "
+        "the carrot, instead of the approach scaling (false: the approach scaling)");
+      a("approach_dist_m", approach_dist_m, "m", "pure_pursuit: approach scaling distance "
+        "(pp_plan_speed false)");
       a("approach_min_speed_m_s", approach_min_speed_m_s, "m/s",
         "pure_pursuit: floor of the approach scaling");
       a("a_lat_max_m_s2", a_lat_max_m_s2, "m/s^2", "pure_pursuit: lateral acceleration limit");

@@ -26,7 +26,7 @@ struct HandModel {
   /// Below this radius of curvature the hand slows as v ~ r^(1/3) (the two-thirds power
   /// law), px.
   double power_law_radius_px = 80.0;
-  double tremor_rms_px = 1.0;         ///< hand tremor, RMS per axis, px
+  double tremor_rms_px = 0.3;         ///< hand tremor, RMS per axis, px
   double tremor_min_hz = 5.0;         ///< tremor band: each axis sums sines drawn in it, Hz
   double tremor_max_hz = 10.0;
   double noise_px = 0.3;              ///< detector centroid noise, 1 sigma per axis, px
