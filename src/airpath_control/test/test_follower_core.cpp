@@ -420,11 +420,26 @@ TEST(FollowerCore, a_new_gesture_brakes_to_rest_within_the_limits_and_drops_the_
   rig.tick();
   EXPECT_EQ(rig.core.state(), FollowerState::kFollowing);
   EXPECT_EQ(rig.core.trajectory_id(), 5u);
+  // An idle follower has nothing to brake.
+  FollowerCore idle{FollowerSettings{}};
+  idle.on_gesture(3);
+  EXPECT_EQ(idle.state(), FollowerState::kIdle);
+  EXPECT_EQ(idle.changes(), 0u);
   // A finished robot is at rest already: a new stroke leaves FINISHED as it is.
-  FollowerCore done{FollowerSettings{}};
-  done.on_gesture(3);
-  EXPECT_EQ(done.state(), FollowerState::kIdle);
-  EXPECT_EQ(done.changes(), 0u);
+  airpath::control::sim::LoopSettings loop;
+  const auto path = straight();
+  loop.robot.x_m = path.front().x_m;
+  loop.robot.y_m = path.front().y_m;
+  loop.robot.yaw_rad = path.front().yaw_rad;
+  airpath::control::sim::ClosedLoop cl(FollowerSettings{}, loop);
+  cl.run_until(loop.warmup_s);
+  cl.follower().set_trajectory(path, 1);
+  ASSERT_TRUE(cl.run_while_following(60.0));
+  ASSERT_EQ(cl.follower().state(), FollowerState::kFinished);
+  const uint64_t finished_changes = cl.follower().changes();
+  cl.follower().on_gesture(4);
+  EXPECT_EQ(cl.follower().state(), FollowerState::kFinished);
+  EXPECT_EQ(cl.follower().changes(), finished_changes);
 }
 
 namespace {
