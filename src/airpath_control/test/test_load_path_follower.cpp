@@ -32,6 +32,45 @@ class FollowerHost : public airpath::core::testing::OneComponentHost {
   explicit FollowerHost(const std::string& params) : OneComponentHost("follower", kType, params) {}
 };
 
+/// A Trajectory message over its own points and corners (msg's sequences point into them).
+struct TrajectoryMessage {
+  TrajectoryMessage(const std::vector<airpath::planning::TrajectorySample>& samples,
+                    const std::vector<airpath::planning::TrajectoryCorner>& planned_corners,
+                    uint32_t trajectory_id) {
+    for (const auto& q : samples) {
+      points.push_back({q.s_m, q.t_s, q.x_m, q.y_m, q.yaw_rad, q.kappa_1_m, q.v_m_s, q.a_m_s2});
+    }
+    for (const auto& k : planned_corners) {
+      corners.push_back({static_cast<uint32_t>(k.index), k.turn_rad, k.turn_s});
+    }
+    msg.header.frame_id = const_cast<char*>("map");
+    msg.trajectory_id = trajectory_id;
+    msg.length_m = samples.back().s_m;
+    msg.duration_s = samples.back().t_s;
+    msg.points._buffer = points.data();
+    msg.points._length = msg.points._maximum = static_cast<uint32_t>(points.size());
+    msg.points._release = false;
+    msg.corners._buffer = corners.data();
+    msg.corners._length = msg.corners._maximum = static_cast<uint32_t>(corners.size());
+    msg.corners._release = false;
+  }
+  TrajectoryMessage(const TrajectoryMessage&) = delete;
+  TrajectoryMessage& operator=(const TrajectoryMessage&) = delete;
+
+  std::vector<airpath::msg::TrajectoryPoint> points;
+  std::vector<airpath::msg::TrajectoryCorner> corners;
+  airpath::msg::Trajectory msg{};
+};
+
+/// 1 m straight along +x from the origin.
+std::vector<airpath::planning::TrajectorySample> straight_metre() {
+  std::vector<airpath::control::Vec2> pts;
+  for (int i = 0; i <= 10; ++i) {
+    pts.push_back({0.1 * i, 0.0});
+  }
+  return airpath::control::sim::make_trajectory(pts, {});
+}
+
 }  // namespace
 
 TEST(LoadPathFollower, index_loads_the_type_and_describes_its_parameters) {
@@ -106,24 +145,8 @@ TEST(LoadPathFollower, follows_a_trajectory_and_stops_on_the_bumper) {
                                                airpath::core::qos_profile("latched"), &clock);
   Writer<airpath::msg::RobotState> state_writer(participant, "robot/state",
                                                 airpath::core::qos_profile("state"), &clock);
-  std::vector<airpath::control::Vec2> pts;
-  for (int i = 0; i <= 10; ++i) {
-    pts.push_back({0.1 * i, 0.0});
-  }
-  const auto samples = airpath::control::sim::make_trajectory(pts, {});
-  std::vector<airpath::msg::TrajectoryPoint> points;
-  for (const auto& q : samples) {
-    points.push_back({q.s_m, q.t_s, q.x_m, q.y_m, q.yaw_rad, q.kappa_1_m, q.v_m_s, q.a_m_s2});
-  }
-  airpath::msg::Trajectory traj{};
-  traj.header.frame_id = const_cast<char*>("map");
-  traj.trajectory_id = 5;
-  traj.length_m = samples.back().s_m;
-  traj.duration_s = samples.back().t_s;
-  traj.points._buffer = points.data();
-  traj.points._length = traj.points._maximum = static_cast<uint32_t>(points.size());
-  traj.points._release = false;
-  traj_writer.write(traj);
+  const TrajectoryMessage traj(straight_metre(), {}, 5);
+  traj_writer.write(traj.msg);
 
   struct Seen {
     bool following = false;
@@ -254,25 +277,9 @@ TEST(LoadPathFollower, a_new_gesture_brakes_the_robot_and_the_status_carries_the
                                                airpath::core::qos_profile("latched"), &clock);
   Writer<airpath::msg::Gesture> stroke_writer(participant, "gesture/stroke",
                                               airpath::core::qos_profile("latched"), &clock);
-  std::vector<airpath::control::Vec2> pts;
-  for (int i = 0; i <= 10; ++i) {
-    pts.push_back({0.1 * i, 0.0});
-  }
-  const auto samples = airpath::control::sim::make_trajectory(pts, {});
-  std::vector<airpath::msg::TrajectoryPoint> points;
-  for (const auto& q : samples) {
-    points.push_back({q.s_m, q.t_s, q.x_m, q.y_m, q.yaw_rad, q.kappa_1_m, q.v_m_s, q.a_m_s2});
-  }
-  airpath::msg::Trajectory traj{};
-  traj.header.frame_id = const_cast<char*>("map");
-  traj.trajectory_id = 6;
-  traj.stroke_id = 3;
-  traj.length_m = samples.back().s_m;
-  traj.duration_s = samples.back().t_s;
-  traj.points._buffer = points.data();
-  traj.points._length = traj.points._maximum = static_cast<uint32_t>(points.size());
-  traj.points._release = false;
-  traj_writer.write(traj);
+  TrajectoryMessage traj(straight_metre(), {}, 6);
+  traj.msg.stroke_id = 3;
+  traj_writer.write(traj.msg);
   airpath::msg::Gesture stroke{};
   stroke.header.frame_id = const_cast<char*>("camera");
   stroke.stroke_id = 4;
@@ -354,28 +361,10 @@ TEST(LoadPathFollower, trajectory_corners_are_taken_from_the_message_and_bad_one
     legs[1].push_back({0.5, 0.1 * i});
   }
   const auto c = airpath::control::sim::make_cornered_trajectory(legs, {});
-  std::vector<airpath::msg::TrajectoryPoint> points;
-  for (const auto& q : c.samples) {
-    points.push_back({q.s_m, q.t_s, q.x_m, q.y_m, q.yaw_rad, q.kappa_1_m, q.v_m_s, q.a_m_s2});
-  }
-  std::vector<airpath::msg::TrajectoryCorner> corners;
-  for (const auto& k : c.corners) {
-    corners.push_back({static_cast<uint32_t>(k.index), k.turn_rad, k.turn_s});
-  }
-  airpath::msg::Trajectory traj{};
-  traj.header.frame_id = const_cast<char*>("map");
-  traj.length_m = c.samples.back().s_m;
-  traj.duration_s = c.samples.back().t_s;
-  traj.points._buffer = points.data();
-  traj.points._length = traj.points._maximum = static_cast<uint32_t>(points.size());
-  traj.points._release = false;
-  traj.corners._buffer = corners.data();
-  traj.corners._length = traj.corners._maximum = static_cast<uint32_t>(corners.size());
-  traj.corners._release = false;
   // First with the corner one sample early: not the same place twice, refused.
-  traj.trajectory_id = 8;
-  --corners[0].index;
-  traj_writer.write(traj);
+  TrajectoryMessage traj(c.samples, c.corners, 8);
+  --traj.corners[0].index;
+  traj_writer.write(traj.msg);
 
   bool bad_seen = false;
   bool good_following = false;
@@ -396,9 +385,9 @@ TEST(LoadPathFollower, trajectory_corners_are_taken_from_the_message_and_bad_one
     p.source = airpath_msg_POSE_SOURCE_MOCAP;
     pose_writer.write(p);
     if (++poses == 100) {  // 1 s on, the refused one long delivered: the same corrected
-      traj.trajectory_id = 9;
-      ++corners[0].index;
-      traj_writer.write(traj);
+      traj.msg.trajectory_id = 9;
+      ++traj.corners[0].index;
+      traj_writer.write(traj.msg);
     }
   });
   auto limit = exec.add_timer(strand, 30'000'000'000, [&] { exec.stop(); });
